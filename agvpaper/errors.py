@@ -1,0 +1,25 @@
+"""Typed exceptions raised by :mod:`agvpaper`.
+
+Every error the package raises on bad input derives from :class:`AgvPaperError`, so a caller
+(and the command line) can catch one class and print one clear line.
+"""
+
+from __future__ import annotations
+
+__all__ = ["AgvPaperError", "InvalidQueryError", "NoPathError", "MapFormatError"]
+
+
+class AgvPaperError(Exception):
+    """Base class of every error raised by :mod:`agvpaper` on bad input."""
+
+
+class InvalidQueryError(AgvPaperError, ValueError):
+    """A query is malformed: a cell off the map or on an obstacle, a NaN, a bad option."""
+
+
+class NoPathError(AgvPaperError):
+    """The goal cannot be reached from the start."""
+
+
+class MapFormatError(AgvPaperError, ValueError):
+    """A map or scenario file is malformed; the message names the file and the line."""

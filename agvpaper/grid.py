@@ -1,0 +1,289 @@
+"""The occupancy grid and the one coordinate convention used everywhere in :mod:`agvpaper`.
+
+Coordinate convention
+---------------------
+* A cell is addressed as ``(x, y)``: **x is the column, y is the row**, both 0-based integers.
+* The occupancy array is indexed the numpy way, ``blocked[y, x]`` (row first).
+* In the paper's units every cell is a unit square: cell ``(x, y)`` covers
+  ``[x, x + 1] x [y, y + 1]`` and its centre is ``(x + 0.5, y + 0.5)``. The paper's start point
+  ``(4.5, 4.5)`` is therefore cell ``(4, 4)``; :func:`cell_of_point` and :func:`cell_centre`
+  convert between the two.
+* Which way y points is a property of the *map*, stored in :attr:`GridMap.y_up`:
+
+  - paper maps (``y_up=True``, the default): y grows upwards, as in the paper's figures, so
+    row 0 is drawn at the bottom;
+  - Moving AI benchmark maps (``y_up=False``): row 0 is the first line of the file and is drawn
+    at the top, y growing downwards as on a screen.
+
+  The algorithms never look at ``y_up``: a path is a list of cells either way. Only plots
+  (:mod:`agvpaper.plotting`) and turn *directions* (clockwise vs counterclockwise, which flip
+  when y points down) depend on it.
+
+Examples
+--------
+>>> g = GridMap([[0, 0, 0], [0, 1, 0]])   # 2 rows (y = 0, 1), 3 columns (x = 0, 1, 2)
+>>> g.width, g.height
+(3, 2)
+>>> g.is_blocked((1, 1)), g.is_blocked((1, 0))
+(True, False)
+>>> cell_centre((4, 4))
+(4.5, 4.5)
+>>> cell_of_point((12.5, 1.5))
+(12, 1)
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Iterable, Sequence
+
+import numpy as np
+
+from .errors import InvalidQueryError
+
+__all__ = ["GridMap", "Cell", "cell_centre", "cell_of_point", "as_cell"]
+
+Cell = tuple[int, int]
+
+
+def cell_centre(cell: Sequence[int]) -> tuple[float, float]:
+    """Centre ``(x + 0.5, y + 0.5)`` of cell ``(x, y)`` in the paper's units."""
+    x, y = cell
+    return (x + 0.5, y + 0.5)
+
+
+def cell_of_point(point: Sequence[float]) -> Cell:
+    """The cell whose square contains the point ``(px, py)`` (paper units).
+
+    >>> cell_of_point((0.5, 17.5))
+    (0, 17)
+    """
+    px, py = (float(v) for v in point)
+    if not (math.isfinite(px) and math.isfinite(py)):
+        raise InvalidQueryError(f"point {tuple(point)!r} is not finite")
+    return (int(math.floor(px)), int(math.floor(py)))
+
+
+def as_cell(value, name: str = "cell") -> Cell:
+    """Validate and normalise a cell given as a pair of integers (numpy integers accepted).
+
+    Raises :class:`InvalidQueryError` for anything that is not a pair of finite integral
+    numbers: floats with a fractional part, NaN, booleans, strings, wrong lengths.
+
+    >>> as_cell((3, 4))
+    (3, 4)
+    >>> as_cell((2.0, 1.0))
+    (2, 1)
+    >>> as_cell((2.5, 1))
+    Traceback (most recent call last):
+    ...
+    agvpaper.errors.InvalidQueryError: start (2.5, 1) is not a cell: coordinate 2.5 is not an integer (cells are integer (x, y) pairs; the centre of cell (x, y) is (x + 0.5, y + 0.5))
+    """
+    try:
+        items = tuple(value)
+    except TypeError:
+        raise InvalidQueryError(f"{name} {value!r} is not a cell: expected a pair (x, y) of integers") from None
+    if len(items) != 2:
+        raise InvalidQueryError(f"{name} {value!r} is not a cell: expected 2 coordinates, got {len(items)}")
+    out = []
+    for v in items:
+        if isinstance(v, (bool, np.bool_)) or isinstance(v, (str, bytes)):
+            raise InvalidQueryError(f"{name} {value!r} is not a cell: coordinate {v!r} is not a number")
+        if isinstance(v, (int, np.integer)):
+            out.append(int(v))
+            continue
+        try:
+            f = float(v)
+        except (TypeError, ValueError):
+            raise InvalidQueryError(f"{name} {value!r} is not a cell: coordinate {v!r} is not a number") from None
+        if math.isnan(f) or math.isinf(f):
+            raise InvalidQueryError(f"{name} {value!r} is not a cell: coordinate {v!r} is not finite")
+        if f != int(f):
+            raise InvalidQueryError(
+                f"{name} {value!r} is not a cell: coordinate {v!r} is not an integer "
+                "(cells are integer (x, y) pairs; the centre of cell (x, y) is (x + 0.5, y + 0.5))"
+            )
+        out.append(int(f))
+    return (out[0], out[1])
+
+
+class GridMap:
+    """Immutable occupancy grid; ``blocked[y, x]`` is True where cell ``(x, y)`` is an obstacle.
+
+    Parameters
+    ----------
+    blocked : array_like of bool, shape (height, width)
+        True (or 1) marks an obstacle. Indexed ``[y, x]``. Copied and made read-only.
+    y_up : bool, default True
+        Whether y points up when the map is drawn (paper maps) or down (Moving AI maps).
+        Only plots and turn directions use it; see the module docstring.
+    name : str, optional
+        A label used in plots and error messages.
+
+    Raises
+    ------
+    InvalidQueryError
+        If ``blocked`` is not a non-empty 2-D array of booleans or 0/1 values.
+
+    Examples
+    --------
+    >>> g = GridMap.from_rectangles(4, 3, [(1, 0, 2, 2)])
+    >>> print(g.to_text())
+    ....
+    .##.
+    .##.
+    >>> g.free_cells()[:3]
+    [(0, 0), (3, 0), (0, 1)]
+    """
+
+    __slots__ = ("_blocked", "_y_up", "_name")
+
+    def __init__(self, blocked, *, y_up: bool = True, name: str | None = None):
+        try:
+            arr = np.asarray(blocked)
+        except Exception as exc:  # ragged nested lists, objects
+            raise InvalidQueryError(f"cannot make an occupancy grid from {type(blocked).__name__}: {exc}") from None
+        if arr.ndim != 2 or arr.shape[0] == 0 or arr.shape[1] == 0:
+            raise InvalidQueryError(f"an occupancy grid must be a non-empty 2-D array, got shape {arr.shape}")
+        if arr.dtype != np.bool_:
+            if arr.dtype.kind not in "biuf":
+                raise InvalidQueryError(f"an occupancy grid must hold booleans or 0/1, got dtype {arr.dtype}")
+            if arr.dtype.kind == "f" and np.isnan(arr).any():
+                raise InvalidQueryError("an occupancy grid must not contain NaN")
+            bad = ~np.isin(arr, (0, 1))
+            if bad.any():
+                y, x = (int(v) for v in np.argwhere(bad)[0])
+                raise InvalidQueryError(
+                    f"an occupancy grid must hold booleans or 0/1; cell (x={x}, y={y}) is {arr[y, x]!r}"
+                )
+            arr = arr.astype(bool)
+        arr = np.array(arr, dtype=bool, copy=True, order="C")
+        arr.setflags(write=False)
+        self._blocked = arr
+        self._y_up = bool(y_up)
+        self._name = name
+
+    # --- constructors -------------------------------------------------------------------------
+    @classmethod
+    def empty(cls, width: int, height: int, **kwargs) -> "GridMap":
+        """An obstacle-free ``width`` x ``height`` map."""
+        return cls(np.zeros((int(height), int(width)), dtype=bool), **kwargs)
+
+    @classmethod
+    def from_rectangles(cls, width: int, height: int, rectangles: Iterable[Sequence[int]], **kwargs) -> "GridMap":
+        """A map whose obstacles are axis-aligned rectangles of cells.
+
+        Parameters
+        ----------
+        width, height : int
+            Map size in cells.
+        rectangles : iterable of (x, y, w, h)
+            Each rectangle blocks the cells ``x <= cx < x + w`` and ``y <= cy < y + h``.
+            Rectangles may overlap; parts outside the map are clipped.
+        """
+        width, height = int(width), int(height)
+        if width <= 0 or height <= 0:
+            raise InvalidQueryError(f"map size must be positive, got {width}x{height}")
+        arr = np.zeros((height, width), dtype=bool)
+        for rect in rectangles:
+            try:
+                x, y, w, h = (int(v) for v in rect)
+            except (TypeError, ValueError):
+                raise InvalidQueryError(f"rectangle {rect!r} is not (x, y, width, height) integers") from None
+            if w <= 0 or h <= 0:
+                raise InvalidQueryError(f"rectangle {rect!r} has non-positive size")
+            arr[max(y, 0) : max(y + h, 0), max(x, 0) : max(x + w, 0)] = True
+        return cls(arr, **kwargs)
+
+    # --- properties ---------------------------------------------------------------------------
+    @property
+    def blocked(self) -> np.ndarray:
+        """Read-only ``(height, width)`` bool array, indexed ``[y, x]``."""
+        return self._blocked
+
+    @property
+    def free(self) -> np.ndarray:
+        """``~blocked`` as a new array."""
+        return ~self._blocked
+
+    @property
+    def width(self) -> int:
+        return int(self._blocked.shape[1])
+
+    @property
+    def height(self) -> int:
+        return int(self._blocked.shape[0])
+
+    @property
+    def shape(self) -> tuple[int, int]:
+        """``(height, width)``, numpy order."""
+        return (self.height, self.width)
+
+    @property
+    def y_up(self) -> bool:
+        return self._y_up
+
+    @property
+    def name(self) -> str | None:
+        return self._name
+
+    # --- queries ------------------------------------------------------------------------------
+    def in_bounds(self, cell: Sequence[int]) -> bool:
+        x, y = cell
+        return 0 <= x < self.width and 0 <= y < self.height
+
+    def is_blocked(self, cell: Sequence[int]) -> bool:
+        """True if the cell is an obstacle; cells off the map count as blocked."""
+        x, y = cell
+        if not (0 <= x < self.width and 0 <= y < self.height):
+            return True
+        return bool(self._blocked[y, x])
+
+    def check_free_cell(self, cell, name: str = "cell") -> Cell:
+        """Validate ``cell`` and return it as ``(x, y)``; raise if off the map or blocked."""
+        c = as_cell(cell, name)
+        if not self.in_bounds(c):
+            raise InvalidQueryError(
+                f"{name} {c} is off the map: x must be in 0..{self.width - 1} and y in 0..{self.height - 1}"
+            )
+        if self._blocked[c[1], c[0]]:
+            raise InvalidQueryError(f"{name} {c} is on an obstacle")
+        return c
+
+    def free_cells(self) -> list[Cell]:
+        """All free cells, ordered by y then x."""
+        ys, xs = np.nonzero(~self._blocked)
+        return [(int(x), int(y)) for y, x in zip(ys, xs)]
+
+    def obstacle_density(self) -> float:
+        return float(self._blocked.mean())
+
+    # --- derived maps -------------------------------------------------------------------------
+    def with_blocked(self, blocked) -> "GridMap":
+        """A new map with other occupancy but the same ``y_up`` and name."""
+        return GridMap(blocked, y_up=self._y_up, name=self._name)
+
+    def flipped_y(self) -> "GridMap":
+        """The same picture with rows reversed (row y becomes row ``height - 1 - y``)."""
+        return GridMap(self._blocked[::-1], y_up=self._y_up, name=self._name)
+
+    def to_text(self, free: str = ".", obstacle: str = "#") -> str:
+        """Rows as characters, printed as the map is drawn (top row first)."""
+        rows = self._blocked[::-1] if self._y_up else self._blocked
+        return "\n".join("".join(obstacle if b else free for b in row) for row in rows)
+
+    # --- dunder -------------------------------------------------------------------------------
+    def __eq__(self, other) -> bool:
+        if not isinstance(other, GridMap):
+            return NotImplemented
+        return self._y_up == other._y_up and np.array_equal(self._blocked, other._blocked)
+
+    def __hash__(self) -> int:
+        return hash((self._y_up, self._blocked.shape, self._blocked.tobytes()))
+
+    def __repr__(self) -> str:
+        label = f" {self._name!r}" if self._name else ""
+        return (
+            f"<GridMap{label} {self.width}x{self.height}, {int(self._blocked.sum())} obstacle cells, "
+            f"y {'up' if self._y_up else 'down'}>"
+        )

@@ -1,0 +1,44 @@
+"""Where the project's data, results and figures live.
+
+The project root is the checkout that holds ``data/`` and ``figures/``: the directory above
+this package for an editable install (``pip install -e .``), or the directory named by the
+environment variable ``AGVPAPER_ROOT``.
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+__all__ = ["project_root", "data_dir", "maps_dir", "results_dir", "figures_dir", "paper_dir", "movingai_dir"]
+
+
+def project_root() -> Path:
+    env = os.environ.get("AGVPAPER_ROOT")
+    if env:
+        return Path(env).resolve()
+    return Path(__file__).resolve().parent.parent
+
+
+def data_dir() -> Path:
+    return project_root() / "data"
+
+
+def maps_dir() -> Path:
+    return data_dir() / "maps"
+
+
+def movingai_dir() -> Path:
+    return data_dir() / "movingai"
+
+
+def results_dir() -> Path:
+    return data_dir() / "results"
+
+
+def paper_dir() -> Path:
+    return data_dir() / "paper"
+
+
+def figures_dir() -> Path:
+    return project_root() / "figures"
