@@ -74,10 +74,10 @@ def as_cell(value, name: str = "cell") -> Cell:
     (3, 4)
     >>> as_cell((2.0, 1.0))
     (2, 1)
-    >>> as_cell((2.5, 1))
+    >>> as_cell((2.5, 1), "start")  # doctest: +ELLIPSIS
     Traceback (most recent call last):
     ...
-    agvpaper.errors.InvalidQueryError: start (2.5, 1) is not a cell: coordinate 2.5 is not an integer (cells are integer (x, y) pairs; the centre of cell (x, y) is (x + 0.5, y + 0.5))
+    agvpaper.errors.InvalidQueryError: start (2.5, 1) is not a cell: coordinate 2.5 is not an integer ...
     """
     try:
         items = tuple(value)
@@ -128,10 +128,10 @@ class GridMap:
     Examples
     --------
     >>> g = GridMap.from_rectangles(4, 3, [(1, 0, 2, 2)])
-    >>> print(g.to_text())
-    ....
-    .##.
-    .##.
+    >>> print(g.to_text(free="-"))
+    ----
+    -##-
+    -##-
     >>> g.free_cells()[:3]
     [(0, 0), (3, 0), (0, 1)]
     """

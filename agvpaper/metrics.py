@@ -35,7 +35,7 @@ def path_metrics(points: Sequence[Sequence[float]]) -> PathMetrics:
     Examples
     --------
     >>> path_metrics([(0, 0), (1, 0), (2, 0), (3, 1), (3, 2)])
-    PathMetrics(nodes=5, length=5.414213562373095, turns=2)
+    PathMetrics(nodes=5, length=4.414213562373095, turns=2)
     >>> path_metrics([(4, 4)])
     PathMetrics(nodes=1, length=0.0, turns=0)
     """

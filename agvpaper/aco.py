@@ -1,0 +1,477 @@
+"""The ant colony baseline of Sec. 4.3: the canonical MATLAB grid ant colony program, vectorized.
+
+The paper compares its improved A* with "the ant colony algorithm" but does not print it.
+Chinese AGV papers of its time use the widely copied MATLAB grid program (ACASP.m by Cheng
+Aihua); its defaults and its walk are written down in ``data/maps/README.md``, and this module
+follows them step by step:
+
+* every edge ``(u, v)`` between 8-neighbouring free cells carries pheromone ``Tau``, initially
+  ``tau0 = 8``; it is stored per *directed* edge as an array of shape ``(n_cells, 8)``, column
+  ``k`` being the move :data:`agvpaper.astar.DIRECTIONS` ``[k]``;
+* the heuristic of cell ``v`` is ``Eta(v) = 1 / d(v, goal)``, the Euclidean distance between
+  the cell centres, and ``Eta(goal) = 100``;
+* in each of ``iterations`` rounds, ``ants`` ants start at ``start`` with a tabu list holding
+  it. At each step an ant picks its next cell among the *unvisited free 8-neighbours* of its
+  cell by roulette wheel, with probability proportional to ``Tau(u, v)^alpha * Eta(v)^beta``
+  (one uniform draw per ant per step). An ant with no unvisited neighbour dies: it keeps no
+  length and deposits nothing (no backtracking). An ant stops when it reaches the goal;
+* after all ants of a round have walked, ``Tau = (1 - rho) Tau + sum_ants Q / L_ant`` on both
+  directions of every edge an arrived ant used (the *ant-cycle* update, :func:`deposit`);
+* the answer is the shortest path found over all rounds; among equally short paths the first
+  found (earliest round, lowest ant number) is kept, as the MATLAB program's strict ``<`` does.
+
+Moves cost 1 (straight) and ``sqrt(2)`` (diagonal). The canonical program allows a diagonal
+move whenever both end cells are free, i.e. it *cuts corners*; ``corner_cutting=True`` is
+therefore the default here (unlike :func:`agvpaper.astar.astar`, whose default is False);
+``corner_cutting=False`` forbids a diagonal past a blocked cell, the rule of ``astar``.
+
+Vectorization: all ants of a round step together; numpy masks mark the ants still walking (dead
+and arrived ants drop out of the index array of walkers), so the hot path has no per-ant Python
+loop. The walkers' path lengths are kept as integer counts of straight and diagonal moves, so
+equally long paths have bit-identical lengths and ties are resolved exactly.
+
+Numerical care: the weights ``Tau^alpha Eta^beta`` are formed in the log domain,
+``alpha log Tau + beta log Eta``, and shifted by each walker's row maximum before ``exp``, so the
+largest candidate weight is exactly 1 and nothing underflows to an all-zero row, whatever
+``beta``. The wheel picks the first candidate whose cumulative weight exceeds ``r * total``
+(``r`` uniform in [0, 1)); zero-weight entries (non-candidates) are never chosen. If every
+candidate of a walker has pheromone exactly 0 (only possible with ``rho = 1`` or after Tau
+underflows to 0, when the MATLAB program would divide 0 by 0), the pheromone factor is taken as
+equal for all candidates and the choice is by ``Eta^beta`` alone.
+"""
+
+from __future__ import annotations
+
+import math
+import numbers
+import time
+from dataclasses import dataclass, field
+from typing import Sequence
+
+import numpy as np
+
+from .astar import DIRECTIONS
+from .errors import InvalidQueryError, NoPathError
+from .grid import Cell, GridMap
+from .metrics import PathMetrics, path_metrics
+
+__all__ = ["aco", "AcoResult", "deposit", "neighbour_table", "heuristic_eta", "OPPOSITE", "ETA_GOAL"]
+
+#: ``OPPOSITE[k]`` is the direction index of the reverse of move ``DIRECTIONS[k]``.
+OPPOSITE: tuple[int, ...] = tuple(DIRECTIONS.index((-dx, -dy)) for dx, dy in DIRECTIONS)
+#: Eta of the goal cell itself in the canonical program (its distance to itself is 0).
+ETA_GOAL = 100.0
+_SQRT2 = math.sqrt(2.0)
+_DX = np.array([d[0] for d in DIRECTIONS], dtype=np.int64)
+_DY = np.array([d[1] for d in DIRECTIONS], dtype=np.int64)
+
+
+@dataclass(frozen=True)
+class AcoResult:
+    """What :func:`aco` returns.
+
+    Attributes
+    ----------
+    path : list of (x, y)
+        The best path over all iterations, start and goal included.
+    length : float
+        Its length in grid units.
+    metrics : PathMetrics
+        ``path_metrics(path)``: nodes, length, turns.
+    best_length_per_iter : ndarray, shape (iterations,)
+        Shortest length among the ants of each iteration that reached the goal (NaN if none);
+        the running best is ``np.fmin.accumulate(best_length_per_iter)``.
+    mean_length_per_iter : ndarray, shape (iterations,)
+        Mean length over the ants of each iteration that reached the goal (NaN if none).
+    dead_share_per_iter : ndarray, shape (iterations,)
+        Share of the ants of each iteration that died in a dead end (0..1).
+    wall_time_s : float
+        Wall-clock time of the whole run (``time.perf_counter``).
+    seed : int or None
+        The integer seed given, or None (no seed, or a Generator passed).
+    best_iteration : int
+        0-based iteration in which the best path was first found.
+    """
+
+    path: list[Cell]
+    length: float
+    metrics: PathMetrics
+    best_length_per_iter: np.ndarray = field(repr=False)
+    mean_length_per_iter: np.ndarray = field(repr=False)
+    dead_share_per_iter: np.ndarray = field(repr=False)
+    wall_time_s: float = field(compare=False)
+    seed: int | None = None
+    best_iteration: int = 0
+
+
+# --- small pure pieces ------------------------------------------------------------------------
+
+
+def neighbour_table(blocked: np.ndarray, corner_cutting: bool = True) -> tuple[np.ndarray, np.ndarray]:
+    """Neighbour ids and move validity for every cell of a grid.
+
+    Parameters
+    ----------
+    blocked : ndarray of bool, shape (H, W)
+        Indexed ``[y, x]``; cells are flat ids ``y * W + x``.
+    corner_cutting : bool
+        Allow a diagonal whenever both end cells are free (True) or only when the two cells it
+        sweeps past are free as well (False).
+
+    Returns
+    -------
+    nid : ndarray of int64, shape (H * W, 8)
+        ``nid[c, k]`` is the id of the cell reached from ``c`` by ``DIRECTIONS[k]``, or
+        ``H * W`` (a sentinel) if that is off the map.
+    ok : ndarray of bool, shape (H * W, 8)
+        Whether that move is allowed (both cells free, and the corner rule).
+
+    Examples
+    --------
+    >>> nid, ok = neighbour_table(np.array([[False, True], [False, False]]))
+    >>> nid[0].tolist()        # from (0, 0): E, N, W, S, NE, NW, SW, SE
+    [1, 2, 4, 4, 3, 4, 4, 4]
+    >>> ok[0].tolist()
+    [False, True, False, False, True, False, False, False]
+    >>> neighbour_table(np.array([[False, True], [False, False]]), corner_cutting=False)[1][0].tolist()
+    [False, True, False, False, False, False, False, False]
+    """
+    H, W = blocked.shape
+    n = H * W
+    ys, xs = np.divmod(np.arange(n, dtype=np.int64), W)
+    nx = xs[:, None] + _DX[None, :]
+    ny = ys[:, None] + _DY[None, :]
+    inb = (nx >= 0) & (nx < W) & (ny >= 0) & (ny < H)
+    nid = np.where(inb, ny * W + nx, n)
+    free = np.append(~blocked.ravel(), False)
+    ok = free[:n, None] & free[nid]
+    if not corner_cutting:
+        side1 = np.where(inb, ys[:, None] * W + nx, n)  # (x + dx, y)
+        side2 = np.where(inb, ny * W + xs[:, None], n)  # (x, y + dy)
+        diag = (_DX != 0) & (_DY != 0)
+        ok &= ~diag[None, :] | (free[side1] & free[side2])
+    return nid, ok
+
+
+def heuristic_eta(width: int, height: int, goal: Sequence[int]) -> np.ndarray:
+    """``Eta`` of every cell: 1 / Euclidean distance of its centre to the goal's; 100 at the goal.
+
+    Returns a flat array indexed by cell id ``y * width + x``.
+
+    Examples
+    --------
+    >>> heuristic_eta(3, 1, (0, 0)).tolist()
+    [100.0, 1.0, 0.5]
+    """
+    ys, xs = np.divmod(np.arange(width * height), width)
+    d = np.hypot(xs - goal[0], ys - goal[1])
+    with np.errstate(divide="ignore"):
+        eta = 1.0 / d
+    eta[goal[1] * width + goal[0]] = ETA_GOAL
+    return eta
+
+
+def deposit(tau: np.ndarray, paths, lengths, rho: float, q: float, width: int) -> np.ndarray:
+    """The ant-cycle pheromone update: ``(1 - rho) * tau + sum Q / L`` on every used edge.
+
+    Parameters
+    ----------
+    tau : ndarray, shape (n_cells, 8)
+        Pheromone per directed edge (column ``k``: the move ``DIRECTIONS[k]``). Not modified.
+    paths : sequence of sequences of (x, y)
+        The paths of the ants that reached the goal (dead ants are simply not passed).
+    lengths : sequence of float
+        Their lengths ``L`` (one per path).
+    rho : float
+        Evaporation rate in [0, 1].
+    q : float
+        Pheromone quantity ``Q``.
+    width : int
+        Map width, to turn cells into flat ids ``y * width + x``.
+
+    Returns
+    -------
+    ndarray
+        The new pheromone array. Each path adds ``q / L`` to both directions of every edge it
+        uses (an edge used by k ants gets k contributions).
+
+    Examples
+    --------
+    >>> t = deposit(np.ones((2, 8)), [[(0, 0), (1, 0)]], [1.0], rho=0.5, q=2.0, width=2)
+    >>> t[0].tolist(), t[1].tolist()     # E of cell 0 and W of cell 1 got 0.5 * 1 + 2 / 1
+    ([2.5, 0.5, 0.5, 0.5, 0.5, 0.5, 0.5, 0.5], [0.5, 0.5, 2.5, 0.5, 0.5, 0.5, 0.5, 0.5])
+    """
+    src, dirs, amount = [], [], []
+    for path, L in zip(paths, lengths, strict=True):
+        cells = np.asarray(path, dtype=np.int64).reshape(-1, 2)
+        if len(cells) < 2:
+            continue
+        step = np.diff(cells, axis=0)
+        k = np.array([DIRECTIONS.index((int(a), int(b))) for a, b in step], dtype=np.int64)
+        src.append(cells[:-1, 1] * width + cells[:-1, 0])
+        dirs.append(k)
+        amount.append(np.full(len(k), q / float(L)))
+    if not src:
+        return (1.0 - rho) * tau
+    src_a, dir_a, amt = np.concatenate(src), np.concatenate(dirs), np.concatenate(amount)
+    dst = src_a + _DY[dir_a] * width + _DX[dir_a]
+    return _update(tau, src_a, dir_a, dst, amt, rho)
+
+
+def _update(tau, src, dirs, dst, amount, rho):
+    """``(1 - rho) tau + delta`` with ``delta`` put on both directions of the edges (src, dirs)."""
+    delta = np.zeros_like(tau)
+    np.add.at(delta, (src, dirs), amount)
+    np.add.at(delta, (dst, np.asarray(OPPOSITE, dtype=np.int64)[dirs]), amount)
+    return (1.0 - rho) * tau + delta
+
+
+# --- validation -------------------------------------------------------------------------------
+
+
+def _positive_int(value, name):
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Integral):
+        raise InvalidQueryError(f"{name} must be a positive integer, got {value!r}")
+    if int(value) < 1:
+        raise InvalidQueryError(f"{name} must be a positive integer, got {int(value)}")
+    return int(value)
+
+
+def _real(value, name, lo=None, hi=None, lo_open=False, what=""):
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Real):
+        raise InvalidQueryError(f"{name} must be a finite number{what}, got {value!r}")
+    v = float(value)
+    bad = not math.isfinite(v) or (lo is not None and (v <= lo if lo_open else v < lo)) or (hi is not None and v > hi)
+    if bad:
+        raise InvalidQueryError(f"{name} must be a finite number{what}, got {v!r}")
+    return v
+
+
+def _rng(seed):
+    if isinstance(seed, np.random.Generator):
+        return seed, None
+    if seed is None:
+        return np.random.default_rng(), None
+    if isinstance(seed, (bool, np.bool_)) or not isinstance(seed, numbers.Integral) or int(seed) < 0:
+        raise InvalidQueryError(f"seed must be None, a non-negative integer or a numpy Generator, got {seed!r}")
+    return np.random.default_rng(int(seed)), int(seed)
+
+
+# --- the colony -------------------------------------------------------------------------------
+
+
+def aco(
+    grid: GridMap,
+    start,
+    goal,
+    *,
+    ants: int = 50,
+    iterations: int = 100,
+    alpha: float = 1.0,
+    beta: float = 7.0,
+    rho: float = 0.3,
+    q: float = 1.0,
+    tau0: float = 8.0,
+    corner_cutting: bool = True,
+    seed=None,
+) -> AcoResult:
+    """Shortest path found by the canonical MATLAB grid ant colony (the paper's Sec. 4.3 baseline).
+
+    Parameters
+    ----------
+    grid : GridMap
+        The occupancy grid.
+    start, goal : (x, y)
+        Integer cells (column x, row y), free.
+    ants : int, default 50
+        Ants per iteration (the program's ``M``).
+    iterations : int, default 100
+        Iterations (``K``).
+    alpha, beta : float, default 1 and 7
+        Exponents of pheromone and heuristic in the choice probability; finite, >= 0.
+    rho : float, default 0.3
+        Evaporation rate, in [0, 1].
+    q : float, default 1
+        Pheromone quantity ``Q`` (an arrived ant of length L adds ``Q / L``); finite, >= 0.
+    tau0 : float, default 8
+        Initial pheromone on every edge; finite, > 0.
+    corner_cutting : bool, default True
+        True, as the canonical program: a diagonal is allowed whenever both end cells are free.
+        False: only when the two cells it sweeps past are free too (``astar``'s default).
+    seed : None, int or numpy.random.Generator
+        Source of the roulette-wheel draws. The same integer seed gives the same result.
+
+    Returns
+    -------
+    AcoResult
+        The best path, its length and metrics, per-iteration best and mean length and dead-ant
+        share, the wall time and the seed.
+
+    Raises
+    ------
+    InvalidQueryError
+        If ``grid`` is not a GridMap, start or goal is not a free cell of it, or a parameter is
+        out of range.
+    NoPathError
+        If no ant reached the goal in any iteration (the message gives the dead-ant share and
+        whether the goal is reachable at all).
+
+    Examples
+    --------
+    >>> from agvpaper import GridMap
+    >>> g = GridMap([[0, 0, 0],
+    ...              [1, 1, 0],
+    ...              [0, 0, 0]])
+    >>> r = aco(g, (0, 0), (0, 2), ants=5, iterations=3, seed=1)
+    >>> r.path
+    [(0, 0), (1, 0), (2, 1), (1, 2), (0, 2)]
+    >>> round(r.length, 6), r.metrics.turns
+    (4.828427, 3)
+    >>> r.dead_share_per_iter.tolist()
+    [0.0, 0.0, 0.0]
+    """
+    t0 = time.perf_counter()
+    if not isinstance(grid, GridMap):
+        raise InvalidQueryError(f"grid must be a GridMap, got {type(grid).__name__}")
+    s_cell = grid.check_free_cell(start, "start")
+    t_cell = grid.check_free_cell(goal, "goal")
+    M = _positive_int(ants, "ants")
+    K = _positive_int(iterations, "iterations")
+    alpha = _real(alpha, "alpha", lo=0.0, what=" >= 0")
+    beta = _real(beta, "beta", lo=0.0, what=" >= 0")
+    rho = _real(rho, "rho", lo=0.0, hi=1.0, what=" in [0, 1]")
+    q = _real(q, "q", lo=0.0, what=" >= 0")
+    tau0 = _real(tau0, "tau0", lo=0.0, lo_open=True, what=" > 0")
+    rng, seed_out = _rng(seed)
+
+    W, H = grid.width, grid.height
+    n = W * H
+    s = s_cell[1] * W + s_cell[0]
+    t = t_cell[1] * W + t_cell[0]
+    nid, ok = neighbour_table(grid.blocked, bool(corner_cutting))
+    with np.errstate(divide="ignore"):
+        log_eta_b = beta * np.log(heuristic_eta(W, H, t_cell)) if beta != 0 else np.zeros(n)
+    log_eta_b = np.append(log_eta_b, -np.inf)  # the off-map sentinel
+    eta_nb = log_eta_b[nid]  # (n, 8): beta * log Eta of each neighbour
+    eta_nb[~ok] = -np.inf
+    tau = np.where(ok, tau0, 0.0)
+    max_steps = int((~grid.blocked).sum())
+
+    best_len = np.full(K, np.nan)
+    mean_len = np.full(K, np.nan)
+    dead_share = np.zeros(K)
+    best_key = None  # (n_straight + n_diag * sqrt2) of the best path so far
+    best_path_ids = None
+    best_iter = -1
+    rows = np.arange(M)
+
+    for it in range(K):
+        # pheromone factor of every directed edge, once per iteration (log domain)
+        if alpha == 0:
+            log_tau_a = np.where(ok, 0.0, -np.inf)
+        else:
+            with np.errstate(divide="ignore"):
+                log_tau_a = alpha * np.log(tau)
+            log_tau_a[~ok] = -np.inf
+        logw_table = log_tau_a + eta_nb
+
+        pos = np.full(M, s, dtype=np.int64)
+        visited = np.zeros((M, n + 1), dtype=bool)
+        visited[:, n] = True
+        visited[:, s] = True
+        cells = np.empty((M, max_steps), dtype=np.int64)
+        cells[:, 0] = s
+        dirs = np.empty((M, max_steps), dtype=np.int64)
+        nsteps = np.zeros(M, dtype=np.int64)
+        ndiag = np.zeros(M, dtype=np.int64)
+        arrived = np.zeros(M, dtype=bool)
+        if s == t:
+            arrived[:] = True
+            walkers = rows[:0]
+        else:
+            walkers = rows
+        while walkers.size:
+            cur = pos[walkers]
+            nb = nid[cur]
+            logw = logw_table[cur]
+            logw[visited[walkers[:, None], nb]] = -np.inf
+            alive = (logw > -np.inf).any(axis=1)
+            if not alive.all():
+                if alpha != 0:
+                    # a walker whose candidates all have Tau == 0 (log weight -inf) is not
+                    # dead: it chooses by Eta^beta alone
+                    lost = np.flatnonzero(~alive)
+                    open_ = ok[cur[lost]] & ~visited[walkers[lost, None], nb[lost]]
+                    zero = open_.any(axis=1)
+                    if zero.any():
+                        z = lost[zero]
+                        sub = eta_nb[cur[z]]
+                        sub[~open_[zero]] = -np.inf
+                        logw[z] = sub
+                        alive[z] = True
+            if not alive.all():  # ants with no unvisited free neighbour die here
+                walkers, cur, nb, logw = walkers[alive], cur[alive], nb[alive], logw[alive]
+                if not walkers.size:
+                    break
+            w = np.exp(logw - logw.max(axis=1, keepdims=True))
+            cum = np.cumsum(w, axis=1)
+            r = rng.random(walkers.size) * cum[:, -1]
+            k = (cum > r[:, None]).argmax(axis=1)
+            nxt = nb[np.arange(walkers.size), k]
+            st = nsteps[walkers]
+            dirs[walkers, st] = k
+            cells[walkers, st + 1] = nxt
+            nsteps[walkers] = st + 1
+            ndiag[walkers] += k >= 4
+            visited[walkers, nxt] = True
+            pos[walkers] = nxt
+            done = nxt == t
+            if done.any():
+                arrived[walkers[done]] = True
+                walkers = walkers[~done]
+
+        dead_share[it] = 1.0 - arrived.mean()
+        if not arrived.any():
+            continue
+        ids = rows[arrived]
+        L = (nsteps[ids] - ndiag[ids]) + ndiag[ids] * _SQRT2
+        j = int(np.argmin(L))  # first of the shortest
+        best_len[it] = L[j]
+        mean_len[it] = L.mean()
+        if best_key is None or L[j] < best_key:
+            best_key = float(L[j])
+            best_path_ids = cells[ids[j], : nsteps[ids[j]] + 1].copy()
+            best_iter = it
+        # ant-cycle update over the edges of the arrived ants
+        used = np.arange(max_steps)[None, :] < nsteps[ids][:, None]
+        src = cells[ids][used]
+        dd = dirs[ids][used]
+        amt = np.broadcast_to((q / np.where(L > 0, L, 1.0))[:, None], used.shape)[used]
+        dst = nid[src, dd]
+        tau = _update(tau, src, dd, dst, amt, rho)  # the same update as deposit()
+
+    if best_path_ids is None:
+        from .astar import astar
+
+        try:
+            astar(grid, s_cell, t_cell, corner_cutting=bool(corner_cutting))
+            reach = "the goal is reachable, but every ant ran into a dead end"
+        except NoPathError:
+            reach = "the goal is not reachable from the start"
+        raise NoPathError(
+            f"no ant reached goal {t_cell} from start {s_cell} in {K} iterations x {M} ants: "
+            f"dead-ant share {100 * dead_share.mean():.0f}% ({reach}; corner_cutting={bool(corner_cutting)})"
+        )
+    path = [(int(i % W), int(i // W)) for i in best_path_ids]
+    metrics = path_metrics(path)
+    return AcoResult(
+        path=path,
+        length=float(best_key),
+        metrics=metrics,
+        best_length_per_iter=best_len,
+        mean_length_per_iter=mean_len,
+        dead_share_per_iter=dead_share,
+        wall_time_s=time.perf_counter() - t0,
+        seed=seed_out,
+        best_iteration=best_iter,
+    )

@@ -1,0 +1,519 @@
+"""Rotation angle and direction of the AGV at the inflection points of a path (Sec. 3.3).
+
+At three consecutive path points A, B, C (Fig. 8) the AGV arrives along ``AB`` (extended
+beyond B as ``BD``, Eq. 16) and leaves along ``BC`` (Eq. 17). It turns on the spot at B by
+the angle ``theta`` between ``BD`` and ``BC`` (Eq. 18) and in the direction that Table 1
+reads off ``beta = alpha1 - alpha2`` and two comparisons of y coordinates, where ``alpha1``
+and ``alpha2`` are "the angles of ``AB`` and ``BC`` with the x axis".
+
+What the paper leaves open, and what this module does about it
+--------------------------------------------------------------
+* **Eq. 18 has a typo.** Its first line divides the dot product by
+  ``sqrt(|BD| |BC|)``; the angle between two vectors divides by the *product of the norms*
+  ``|BD| |BC|`` (which the second line of Eq. 18, with its two square roots, does). We
+  implement ``cos(theta) = BD . BC / (|BD| |BC|)`` (:func:`eq18_cos_theta` can evaluate the
+  printed form, to show that it is not a cosine at all).
+* **The convention for alpha is not given.** :data:`ALPHA_CONVENTIONS` offers the three
+  readings: ``"atan2"`` (signed, ``(-180, 180]``, the default), ``"0-360"`` (``[0, 360)``)
+  and ``"unsigned"`` (the unsigned angle with the +x axis, ``arccos``, ``[0, 180]``).
+* **Table 1 is wrong in several cases under every one of them** (with y up, as in the
+  paper's figures). The true direction is the sign of the cross product ``AB x BC``
+  (positive = counterclockwise when y points up). With ``"atan2"`` or ``"0-360"``
+  the table gives the opposite of the truth in cases 1, 4, 5 and 8 (both vectors in the
+  same closed upper or open lower half-plane), never applies in two of the other four cases,
+  and the remaining two are right only when ``|beta| < 180``. With y pointing down (screen
+  coordinates; equivalently ``beta = alpha2 - alpha1``) cases 1, 4, 5, 8 become right and
+  the other two become right only when ``|beta| > 180``. :func:`table1_disagreements` returns
+  the comparison as data. Hence ``method="geometry"`` is the default and
+  ``method="paper-table"`` is kept for the reproduction.
+* **Table 1 has no row for beta = 0.** With ``"atan2"`` and ``"0-360"`` that only happens
+  when the heading does not change (no turn). With ``"unsigned"`` it happens at real turns
+  whose two headings are mirror images in the x axis (e.g. NE then SE) and at vertical
+  U-turns; ``method="paper-table"`` then gives ``case=None, direction=None``.
+* **A U-turn (theta = 180) has no direction**: turning either way takes the AGV back along
+  the path. ``method="geometry"`` reports ``u_turn`` (default ``"counterclockwise"``) and
+  sets :attr:`Turn.reversal`; ``u_turn="error"`` raises instead. Table 1 does give an answer
+  for U-turns (it is a lookup on numbers), which is kept in ``"paper-table"`` mode.
+
+Headings and ``alpha`` are computed from the numbers as given (``atan2(dy, dx)``); only the
+*words* clockwise/counterclockwise of ``method="geometry"`` depend on ``y_up``. Table 1 is
+applied to the numbers literally, whatever ``y_up`` says: that is what the printed table does.
+
+Examples
+--------
+>>> [t.direction for t in turn_instructions([(0, 0), (1, 0), (1, 1)])]
+['counterclockwise']
+>>> t = turn_instructions([(0, 0), (1, 0), (1, 1)], method="paper-table")[0]
+>>> t.case, t.direction          # Table 1, case 5: beta = 0 - 90 < 0, y3 >= y2, y2 >= y1
+(5, 'clockwise')
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Sequence
+
+import numpy as np
+
+from .errors import InvalidQueryError
+
+__all__ = [
+    "Turn",
+    "turn_instructions",
+    "TABLE1",
+    "ALPHA_CONVENTIONS",
+    "alpha_deg",
+    "table1_case",
+    "table1_direction",
+    "table1_rows",
+    "eq18_cos_theta",
+    "geometry_direction",
+    "table1_check",
+    "table1_disagreements",
+    "GRID_HEADINGS",
+]
+
+CW = "clockwise"
+CCW = "counterclockwise"
+
+#: Table 1 as printed: case -> (sign of beta, y3 >= y2, y2 >= y1, direction).
+TABLE1: dict[int, tuple[int, bool, bool, str]] = {
+    1: (+1, True, True, CCW),
+    2: (+1, True, False, CW),
+    3: (+1, False, True, CW),
+    4: (+1, False, False, CCW),
+    5: (-1, True, True, CW),
+    6: (-1, True, False, CCW),
+    7: (-1, False, True, CCW),
+    8: (-1, False, False, CW),
+}
+
+#: How "the angle between a vector and the x axis" may be read.
+ALPHA_CONVENTIONS = ("atan2", "0-360", "unsigned")
+
+#: The 8 grid moves (dx, dy) with their compass names, y up.
+GRID_HEADINGS: tuple[tuple[str, tuple[int, int]], ...] = (
+    ("E", (1, 0)), ("NE", (1, 1)), ("N", (0, 1)), ("NW", (-1, 1)),
+    ("W", (-1, 0)), ("SW", (-1, -1)), ("S", (0, -1)), ("SE", (1, -1)),
+)
+
+
+@dataclass(frozen=True)
+class Turn:
+    """The rotation of the AGV at one inflection point B of a path.
+
+    Attributes
+    ----------
+    index : int
+        Position of B in the list of points given to :func:`turn_instructions`.
+    point : tuple of float
+        B itself.
+    angle_deg : float
+        ``theta`` of Eq. 18 (corrected denominator), in ``[0, 180]``.
+    direction : str or None
+        ``"clockwise"`` or ``"counterclockwise"``, by the method asked for; ``None`` only in
+        ``"paper-table"`` mode when no row of Table 1 applies (``beta == 0``).
+    heading_in_deg, heading_out_deg : float
+        ``atan2`` headings of ``AB`` and ``BC`` in ``(-180, 180]``, from the numbers as given.
+    case : int or None
+        The Table 1 row (1-8) that the turn falls in under the chosen alpha convention,
+        whatever the method; ``None`` when ``beta == 0``.
+    beta_deg : float
+        ``alpha1 - alpha2`` under the chosen alpha convention.
+    reversal : bool
+        True for a U-turn (``theta == 180``): its direction is a convention, not geometry.
+    """
+
+    index: int
+    point: tuple[float, float]
+    angle_deg: float
+    direction: str | None
+    heading_in_deg: float
+    heading_out_deg: float
+    case: int | None
+    beta_deg: float
+    reversal: bool = False
+
+    @property
+    def signed_angle_deg(self) -> float | None:
+        """``+theta`` for counterclockwise, ``-theta`` for clockwise, None without a direction."""
+        if self.direction is None:
+            return None
+        return self.angle_deg if self.direction == CCW else -self.angle_deg
+
+
+# --- the pieces of Sec. 3.3 -----------------------------------------------------------------------
+
+
+def _heading(dx: float, dy: float) -> float:
+    # "+ 0.0" turns a negative zero into +0.0, so a move along -x has heading +180, not -180.
+    return math.degrees(math.atan2(dy + 0.0, dx + 0.0))
+
+
+def alpha_deg(vector: Sequence[float], convention: str = "atan2") -> float:
+    """The angle of ``vector`` with the x axis, in degrees, under one of :data:`ALPHA_CONVENTIONS`.
+
+    Examples
+    --------
+    >>> [alpha_deg((-1, -1), c) for c in ALPHA_CONVENTIONS]
+    [-135.0, 225.0, 135.0]
+    >>> alpha_deg((-1, 0)), alpha_deg((1, 0), "0-360")
+    (180.0, 0.0)
+    """
+    dx, dy = (float(v) for v in vector)
+    if dx == 0 and dy == 0:
+        raise InvalidQueryError("the zero vector has no angle with the x axis")
+    h = _heading(dx, dy)
+    if convention == "atan2":
+        return h
+    if convention == "0-360":
+        return h + 360.0 if h < 0 else h
+    if convention == "unsigned":
+        return abs(h)
+    raise InvalidQueryError(f"unknown alpha convention {convention!r}; expected one of {ALPHA_CONVENTIONS}")
+
+
+def table1_case(beta: float, y1: float, y2: float, y3: float) -> int | None:
+    """The row of Table 1 for ``beta`` and the y coordinates of A, B, C; None when ``beta == 0``.
+
+    Examples
+    --------
+    >>> table1_case(90.0, 0, 1, 0), table1_case(-45.0, 2, 1, 1), table1_case(0.0, 0, 1, 2)
+    (3, 6, None)
+    """
+    if beta > 0:
+        base = 0
+    elif beta < 0:
+        base = 4
+    else:
+        return None
+    return base + (0 if y3 >= y2 else 2) + (0 if y2 >= y1 else 1) + 1
+
+
+def table1_direction(case: int | None) -> str | None:
+    """The direction Table 1 prints for ``case`` (None for None)."""
+    return None if case is None else TABLE1[case][3]
+
+
+def table1_rows():
+    """Table 1 regenerated from :data:`TABLE1`, as a pandas DataFrame."""
+    import pandas as pd
+
+    rows = []
+    for case, (sign, y32, y21, direction) in TABLE1.items():
+        rows.append({
+            "case": case,
+            "beta": "beta > 0" if sign > 0 else "beta < 0",
+            "y3 vs y2": "y3 >= y2" if y32 else "y3 < y2",
+            "y2 vs y1": "y2 >= y1" if y21 else "y2 < y1",
+            "rotation": f"{direction} by theta",
+        })
+    return pd.DataFrame(rows)
+
+
+def eq18_cos_theta(a, b, c, *, as_printed: bool = False) -> float:
+    """``cos(theta)`` of Eq. 18 at B for the points A, B, C.
+
+    ``as_printed=False`` (the correct form): ``BD . BC / (|BD| |BC|)``. ``as_printed=True``:
+    the first line of Eq. 18 as printed, ``BD . BC / sqrt(|BD| |BC|)``, which is not a cosine
+    (it depends on the lengths and can exceed 1).
+
+    Examples
+    --------
+    >>> round(eq18_cos_theta((0, 0), (2, 0), (4, 2)), 12)       # 45 degrees
+    0.707106781187
+    >>> round(eq18_cos_theta((0, 0), (2, 0), (4, 2), as_printed=True), 6)
+    1.681793
+    """
+    (x1, y1), (x2, y2), (x3, y3) = ((float(p[0]), float(p[1])) for p in (a, b, c))
+    ux, uy, vx, vy = x2 - x1, y2 - y1, x3 - x2, y3 - y2
+    dot = vx * ux + vy * uy
+    nu, nv = math.hypot(ux, uy), math.hypot(vx, vy)
+    if nu == 0 or nv == 0:
+        raise InvalidQueryError("Eq. 18 needs A != B and B != C")
+    return dot / math.sqrt(nu * nv) if as_printed else dot / (nu * nv)
+
+
+def _theta_deg(u, v) -> float:
+    dot = u[0] * v[0] + u[1] * v[1]
+    c = dot / (math.hypot(*u) * math.hypot(*v))
+    return math.degrees(math.acos(min(1.0, max(-1.0, c))))
+
+
+def geometry_direction(u, v, *, y_up: bool = True) -> str | None:
+    """Direction of the turn from heading ``u`` to heading ``v``: sign of ``u x v``.
+
+    Positive cross product = counterclockwise when y points up (flipped when ``y_up=False``);
+    None when ``u`` and ``v`` are parallel (no turn, or a U-turn).
+
+    Examples
+    --------
+    >>> geometry_direction((1, 0), (0, 1)), geometry_direction((1, 0), (0, 1), y_up=False)
+    ('counterclockwise', 'clockwise')
+    """
+    cross = u[0] * v[1] - u[1] * v[0]
+    if cross == 0:
+        return None
+    left = cross > 0
+    return CCW if left == bool(y_up) else CW
+
+
+def _is_turn(u, v, exact: bool) -> bool:
+    cross = u[0] * v[1] - u[1] * v[0]
+    dot = u[0] * v[0] + u[1] * v[1]
+    if exact:
+        return cross != 0 or dot < 0
+    scale = math.hypot(*u) * math.hypot(*v)
+    return abs(cross) > 1e-12 * scale or dot < 0
+
+
+def turn_instructions(
+    points: Sequence[Sequence[float]],
+    *,
+    method: str = "geometry",
+    y_up: bool = True,
+    alpha_convention: str = "atan2",
+    u_turn: str = "counterclockwise",
+) -> list[Turn]:
+    """The rotation (angle and direction) of the AGV at every inflection point of a path.
+
+    Parameters
+    ----------
+    points : sequence of (x, y)
+        The path, e.g. the key points of :func:`agvpaper.improved_astar` (cells or cell
+        centres: the turns are the same) or any polyline in the paper's units. Repeated
+        consecutive points are skipped; an inflection point is a point where the heading
+        changes (the same rule as :func:`agvpaper.path_metrics`, so
+        ``len(turn_instructions(p)) == path_metrics(p).turns``).
+    method : {"geometry", "paper-table"}
+        ``"geometry"``: the sign of the cross product ``AB x BC``. ``"paper-table"``:
+        Table 1 as printed, applied to ``beta = alpha1 - alpha2`` and the y coordinates;
+        it is wrong in several cases (see the module docstring).
+    y_up : bool, default True
+        Whether y points up (paper maps). With y down, the geometric words flip; Table 1 is
+        applied literally to the numbers either way.
+    alpha_convention : {"atan2", "0-360", "unsigned"}
+        How alpha is read for ``beta`` and :attr:`Turn.case` (see :func:`alpha_deg`).
+    u_turn : {"counterclockwise", "clockwise", "error"}
+        Geometry mode: the direction reported for a 180-degree reversal, or raise.
+
+    Returns
+    -------
+    list of Turn
+        One per inflection point, in path order.
+
+    Raises
+    ------
+    InvalidQueryError
+        Points that are not finite ``(x, y)`` pairs, an unknown option, or a U-turn with
+        ``u_turn="error"``.
+
+    Examples
+    --------
+    >>> ts = turn_instructions([(0, 0), (2, 0), (4, 2), (4, 5), (6, 3)])
+    >>> [(t.index, round(t.angle_deg, 9), t.direction) for t in ts]
+    [(1, 45.0, 'counterclockwise'), (2, 45.0, 'counterclockwise'), (3, 135.0, 'clockwise')]
+    >>> turn_instructions([(0, 0), (1, 1), (0, 0)])[0].reversal
+    True
+    """
+    if method not in ("geometry", "paper-table"):
+        raise InvalidQueryError(f"unknown method {method!r}; expected 'geometry' or 'paper-table'")
+    if alpha_convention not in ALPHA_CONVENTIONS:
+        raise InvalidQueryError(f"unknown alpha convention {alpha_convention!r}; expected one of {ALPHA_CONVENTIONS}")
+    if u_turn not in (CCW, CW, "error"):
+        raise InvalidQueryError(f"u_turn must be 'counterclockwise', 'clockwise' or 'error', got {u_turn!r}")
+    try:
+        arr = np.asarray(points)
+    except (TypeError, ValueError):
+        raise InvalidQueryError("points must be a sequence of (x, y) pairs of numbers") from None
+    if arr.ndim != 2 or arr.shape[1:] != (2,) or arr.dtype.kind not in "biuf":
+        raise InvalidQueryError(f"points must be a sequence of (x, y) pairs of numbers, got shape {arr.shape}")
+    exact = arr.dtype.kind in "biu"
+    if exact:
+        pts = [(int(x), int(y)) for x, y in arr.tolist()]
+    else:
+        if not np.isfinite(arr).all():
+            raise InvalidQueryError("points must be finite (found NaN or infinity)")
+        pts = [(float(x), float(y)) for x, y in arr.tolist()]
+    # drop repeated consecutive points, remembering original indices
+    keep = [0] if pts else []
+    for i in range(1, len(pts)):
+        if pts[i] != pts[keep[-1]]:
+            keep.append(i)
+    out: list[Turn] = []
+    for ia, ib, ic in zip(keep, keep[1:], keep[2:]):
+        a, b, c = pts[ia], pts[ib], pts[ic]
+        u = (b[0] - a[0], b[1] - a[1])
+        v = (c[0] - b[0], c[1] - b[1])
+        if not _is_turn(u, v, exact):
+            continue
+        theta = _theta_deg(u, v)
+        cross = u[0] * v[1] - u[1] * v[0]
+        reversal = (cross == 0) if exact else abs(cross) <= 1e-12 * math.hypot(*u) * math.hypot(*v)
+        if reversal:
+            theta = 180.0
+        beta = alpha_deg(u, alpha_convention) - alpha_deg(v, alpha_convention)
+        case = table1_case(beta, a[1], b[1], c[1])
+        if method == "paper-table":
+            direction = table1_direction(case)
+        elif reversal:
+            if u_turn == "error":
+                raise InvalidQueryError(
+                    f"the path reverses at point {ib} {b}: a 180-degree turn has no direction "
+                    "(pass u_turn='clockwise' or 'counterclockwise' to choose one)"
+                )
+            direction = u_turn
+        else:
+            left = cross > 0
+            direction = CCW if left == bool(y_up) else CW
+        out.append(Turn(
+            index=ib,
+            point=(float(b[0]), float(b[1])),
+            angle_deg=theta,
+            direction=direction,
+            heading_in_deg=_heading(*u),
+            heading_out_deg=_heading(*v),
+            case=case,
+            beta_deg=beta,
+            reversal=bool(reversal),
+        ))
+    return out
+
+
+# --- Table 1 against geometry ---------------------------------------------------------------------
+
+
+def table1_check(alpha_convention: str = "atan2", *, y_up: bool = True, n_random: int = 0, seed: int = 0):
+    """Table 1 against geometry, one row per turn: the 8 x 8 grid heading pairs, then random triples.
+
+    Parameters
+    ----------
+    alpha_convention : str
+        One of :data:`ALPHA_CONVENTIONS`.
+    y_up : bool
+        The y direction that decides the geometric truth.
+    n_random : int
+        Number of random real triples A, B, C (coordinates uniform in ``[-10, 10]``) to add.
+    seed : int
+        Seed of the numpy Generator for the random triples.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Columns ``source`` ("grid" or "random"), ``heading_in``, ``heading_out`` (compass names
+        for grid moves), ``alpha1``, ``alpha2``, ``beta``, ``theta``, ``case`` (0 when no row
+        applies), ``table``, ``geometry`` ("u-turn" for a reversal), ``agree`` (False also when
+        the table has no row; U-turns count as neither: ``agree`` is NA).
+
+    Examples
+    --------
+    >>> df = table1_check()
+    >>> len(df), int((df.geometry == "u-turn").sum())     # 8 x 8 pairs minus 8 straight moves
+    (56, 8)
+    """
+    import pandas as pd
+
+    if alpha_convention not in ALPHA_CONVENTIONS:
+        raise InvalidQueryError(f"unknown alpha convention {alpha_convention!r}; expected one of {ALPHA_CONVENTIONS}")
+    triples = []
+    for n1, u in GRID_HEADINGS:
+        for n2, v in GRID_HEADINGS:
+            if u == v:
+                continue
+            a, b = (0, 0), u
+            c = (u[0] + v[0], u[1] + v[1])
+            triples.append(("grid", n1, n2, a, b, c))
+    if n_random:
+        rng = np.random.default_rng(seed)
+        xy = rng.uniform(-10.0, 10.0, size=(int(n_random), 3, 2))
+        for k in range(int(n_random)):
+            a, b, c = (tuple(float(t) for t in p) for p in xy[k])
+            triples.append(("random", "", "", a, b, c))
+    rows = []
+    for source, n1, n2, a, b, c in triples:
+        u = (b[0] - a[0], b[1] - a[1])
+        v = (c[0] - b[0], c[1] - b[1])
+        a1, a2 = alpha_deg(u, alpha_convention), alpha_deg(v, alpha_convention)
+        beta = a1 - a2
+        case = table1_case(beta, a[1], b[1], c[1])
+        table = table1_direction(case)
+        geo = geometry_direction(u, v, y_up=y_up)
+        if geo is None:
+            geo = "u-turn"
+        rows.append({
+            "source": source, "heading_in": n1, "heading_out": n2,
+            "alpha1": a1, "alpha2": a2, "beta": beta, "theta": _theta_deg(u, v),
+            "case": 0 if case is None else case, "table": table if table else "no row",
+            "geometry": geo,
+            "agree": pd.NA if geo == "u-turn" else (table == geo),
+        })
+    df = pd.DataFrame(rows)
+    df["agree"] = df["agree"].astype("boolean")
+    return df
+
+
+def table1_disagreements(alpha_convention: str = "atan2", *, y_up: bool = True, n_random: int = 20000, seed: int = 0):
+    """Per Table 1 case: how many grid-move turns and random turns fall in it, and how many it gets wrong.
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per case 1-8 plus a row ``case = 0`` for turns with ``beta == 0`` (no row of
+        Table 1 applies). Columns: ``case``, ``table`` (printed direction), ``grid_turns``,
+        ``grid_wrong``, ``random_turns``, ``random_wrong``, ``wrong_when`` (a short description
+        of the wrong turns: "never occurs", "never", "always", "|beta| > 180", "|beta| < 180",
+        "alpha1 + alpha2 > 180", "alpha1 + alpha2 < 180", "sometimes", or for case 0
+        "no row applies"), ``u_turns`` (grid reversals falling in the case, excluded from the
+        counts). U-turns are not counted as right or wrong.
+
+    Examples
+    --------
+    >>> d = table1_disagreements(n_random=2000)
+    >>> d.set_index("case").wrong_when.to_dict()      # doctest: +NORMALIZE_WHITESPACE
+    {0: 'never occurs', 1: 'always', 2: 'never occurs', 3: '|beta| > 180', 4: 'always',
+     5: 'always', 6: '|beta| > 180', 7: 'never occurs', 8: 'always'}
+    """
+    import pandas as pd
+
+    df = table1_check(alpha_convention, y_up=y_up, n_random=n_random, seed=seed)
+    turns = df[df.geometry != "u-turn"]
+    rows = []
+    for case in range(0, 9):
+        sub = turns[turns.case == case]
+        grid = sub[sub.source == "grid"]
+        rnd = sub[sub.source == "random"]
+        wrong = sub[~sub.agree.astype(bool)]
+        right = sub[sub.agree.astype(bool)]
+        asum_w = wrong.alpha1 + wrong.alpha2
+        asum_r = right.alpha1 + right.alpha2
+        if len(sub) == 0:
+            when = "never occurs"
+        elif case == 0:
+            when = "no row applies"
+        elif len(wrong) == 0:
+            when = "never"
+        elif len(right) == 0:
+            when = "always"
+        elif (wrong.beta.abs() > 180).all() and (right.beta.abs() < 180).all():
+            when = "|beta| > 180"
+        elif (wrong.beta.abs() < 180).all() and (right.beta.abs() > 180).all():
+            when = "|beta| < 180"
+        elif (asum_w > 180).all() and (asum_r < 180).all():
+            when = "alpha1 + alpha2 > 180"
+        elif (asum_w < 180).all() and (asum_r > 180).all():
+            when = "alpha1 + alpha2 < 180"
+        else:
+            when = "sometimes"
+        uturns = df[(df.geometry == "u-turn") & (df.case == case)]
+        rows.append({
+            "case": case,
+            "table": TABLE1[case][3] if case else "no row",
+            "grid_turns": int(len(grid)),
+            "grid_wrong": int((~grid.agree.astype(bool)).sum()),
+            "random_turns": int(len(rnd)),
+            "random_wrong": int((~rnd.agree.astype(bool)).sum()),
+            "wrong_when": when,
+            "u_turns": int(len(uturns)),
+        })
+    return pd.DataFrame(rows)

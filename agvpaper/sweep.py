@@ -1,0 +1,441 @@
+"""Measured scaling of A*, improved A* and the ant colony algorithm (Sec. 4.3, Fig. 13, Table 4).
+
+The paper models run time by operation counts (:mod:`agvpaper.complexity`). This module
+measures instead: it runs the planners on seeded random square maps of growing size and several
+obstacle densities, and times the paper's two queries on the 20x20 maps, recording what the
+searches did (expanded nodes, heap pushes) and how long they took (median wall time over
+repeats). The results are cached as CSV in ``data/results/`` (``complexity_sweep.csv``,
+``table4_timings.csv``); the notebook and ``python -m agvpaper reproduce`` read the cache, and
+``reproduce --rerun`` recomputes it.
+
+Random maps
+-----------
+:func:`random_square_map` blocks each cell independently with probability ``density`` (numpy
+Generator seeded with ``seed``), then takes the largest 4-connected free region (the cells
+connected by 8-connected moves without corner cutting are exactly those 4-connected) and puts
+the start on its cell nearest the ``(0, 0)`` corner and the goal on its cell nearest the
+opposite corner, so the query is connected and spans the map.
+"""
+
+from __future__ import annotations
+
+import math
+import statistics
+import time
+from dataclasses import dataclass
+from typing import Callable, Iterable, Sequence
+
+import numpy as np
+
+from .astar import astar
+from .errors import AgvPaperError, InvalidQueryError
+from .grid import Cell, GridMap
+
+__all__ = [
+    "RandomQuery",
+    "random_square_map",
+    "median_time",
+    "SWEEP_SIZES",
+    "SWEEP_DENSITIES",
+    "sweep_astar",
+    "sweep_improved",
+    "sweep_aco",
+    "run_sweep",
+    "rerun_sweep",
+    "load_sweep",
+    "table4_maps",
+    "time_paper_queries",
+    "rerun_table4_timings",
+    "load_table4_timings",
+    "SWEEP_COLUMNS",
+    "TABLE4_COLUMNS",
+]
+
+#: Map side lengths per algorithm in the default sweep.
+SWEEP_SIZES: dict[str, tuple[int, ...]] = {
+    "astar": (20, 32, 64, 128, 256, 512, 1024),
+    "dijkstra": (20, 32, 64, 128, 256, 512, 1024),
+    "improved": (20, 32, 64, 128, 256, 512),
+    "aco": (20, 32, 64, 128, 256),
+}
+#: Obstacle densities in the default sweep.
+SWEEP_DENSITIES: tuple[float, ...] = (0.0, 0.1, 0.2, 0.3)
+
+SWEEP_COLUMNS = [
+    "algorithm", "size", "n", "density", "seed", "start_x", "start_y", "goal_x", "goal_y",
+    "found", "length", "expanded", "pushes", "ants", "iterations", "repeats", "wall_ms",
+]
+TABLE4_COLUMNS = ["map", "query", "algorithm", "found", "length", "turns", "repeats", "ants", "iterations", "wall_ms"]
+
+
+@dataclass(frozen=True)
+class RandomQuery:
+    """A seeded random square map with a connected, far-apart start and goal."""
+
+    grid: GridMap
+    start: Cell
+    goal: Cell
+    size: int
+    density: float
+    seed: int
+
+
+def random_square_map(size: int, density: float, seed: int) -> RandomQuery:
+    """A ``size`` x ``size`` map with each cell blocked with probability ``density``.
+
+    Parameters
+    ----------
+    size : int
+        Side length in cells (``>= 2``).
+    density : float
+        Probability that a cell is an obstacle, ``0 <= density < 1``.
+    seed : int
+        Seed of the numpy Generator that draws the obstacles.
+
+    Returns
+    -------
+    RandomQuery
+        The map, and a start and goal in its largest 4-connected free region: the region's
+        cell of least ``x + y`` (ties: least y) and of greatest ``x + y`` (ties: greatest y).
+        Start and goal are therefore connected under 8-connectivity with or without corner
+        cutting.
+
+    Raises
+    ------
+    InvalidQueryError
+        If ``size < 2``, ``density`` is outside ``[0, 1)``, or the free region has fewer than
+        two cells.
+
+    Examples
+    --------
+    >>> q = random_square_map(5, 0.0, seed=1)
+    >>> q.start, q.goal, q.grid.obstacle_density()
+    ((0, 0), (4, 4), 0.0)
+    >>> q = random_square_map(64, 0.3, seed=7)
+    >>> q.grid.shape, 0.25 < q.grid.obstacle_density() < 0.35
+    ((64, 64), True)
+    >>> astar(q.grid, q.start, q.goal).length > 60    # spans the map
+    True
+    """
+    from scipy import ndimage
+
+    if isinstance(size, bool) or int(size) != size or size < 2:
+        raise InvalidQueryError(f"map size must be an integer >= 2, got {size!r}")
+    size = int(size)
+    if not (0.0 <= float(density) < 1.0):
+        raise InvalidQueryError(f"obstacle density must be in [0, 1), got {density!r}")
+    rng = np.random.default_rng(seed)
+    blocked = rng.random((size, size)) < float(density)
+    labels, nlab = ndimage.label(~blocked)  # default structure: 4-connected
+    if nlab == 0:
+        raise InvalidQueryError(f"random map {size}x{size} at density {density} has no free cell (seed {seed})")
+    counts = np.bincount(labels.ravel())
+    counts[0] = 0
+    big = int(np.argmax(counts))
+    if counts[big] < 2:
+        raise InvalidQueryError(f"random map {size}x{size} at density {density} has no two connected free cells")
+    ys, xs = np.nonzero(labels == big)
+    s_i = np.lexsort((ys, xs + ys))[0]
+    g_i = np.lexsort((-ys, -(xs + ys)))[0]
+    grid = GridMap(blocked, name=f"random {size}x{size} density {density:g} seed {seed}")
+    return RandomQuery(grid, (int(xs[s_i]), int(ys[s_i])), (int(xs[g_i]), int(ys[g_i])), size, float(density), int(seed))
+
+
+def median_time(fn: Callable[[], object], repeats: int) -> tuple[float, object]:
+    """Call ``fn`` ``repeats`` times; return ``(median wall seconds, last result)``.
+
+    Examples
+    --------
+    >>> t, out = median_time(lambda: 41 + 1, 3)
+    >>> out, t >= 0
+    (42, True)
+    """
+    if repeats < 1:
+        raise ValueError(f"repeats must be >= 1, got {repeats!r}")
+    times = []
+    out = None
+    for _ in range(int(repeats)):
+        t0 = time.perf_counter()
+        out = fn()
+        times.append(time.perf_counter() - t0)
+    return statistics.median(times), out
+
+
+def _repeats_for(n: int, budget_s: float, single_s: float, lo: int, hi: int) -> int:
+    if single_s <= 0:
+        return hi
+    return int(max(lo, min(hi, budget_s // single_s)))
+
+
+def _row(alg, q: RandomQuery, **kw) -> dict:
+    row = dict(
+        algorithm=alg, size=q.size, n=q.size * q.size, density=q.density, seed=q.seed,
+        start_x=q.start[0], start_y=q.start[1], goal_x=q.goal[0], goal_y=q.goal[1],
+        found=True, length=math.nan, expanded=-1, pushes=-1, ants=0, iterations=0, repeats=0, wall_ms=math.nan,
+    )
+    row.update(kw)
+    return row
+
+
+def _queries(sizes, densities, seeds) -> Iterable[RandomQuery]:
+    for size in sizes:
+        for density in densities:
+            for seed in seeds:
+                yield random_square_map(size, density, seed)
+
+
+def sweep_astar(
+    sizes: Sequence[int] = SWEEP_SIZES["astar"],
+    densities: Sequence[float] = SWEEP_DENSITIES,
+    seeds: Sequence[int] = (0,),
+    *,
+    heuristic: str = "euclidean",
+    budget_s: float = 0.5,
+    max_repeats: int = 21,
+) -> list[dict]:
+    """Time :func:`agvpaper.astar.astar` (8-connected, no corner cutting) on random maps.
+
+    ``heuristic="zero"`` (Dijkstra: every node nearer than the goal is expanded) is the case
+    Eq. 22 assumes, "the A-star algorithm has gone through all the nodes"; its rows are
+    labelled ``"dijkstra"``.
+
+    Parameters
+    ----------
+    sizes, densities, seeds : sequences
+        The maps (:func:`random_square_map`).
+    heuristic : str
+        Passed to :func:`~agvpaper.astar.astar`.
+    budget_s : float
+        Approximate time per map; the number of repeats is ``budget_s / (one run)`` clipped to
+        ``3 .. max_repeats``.
+    max_repeats : int
+        Upper bound on the repeats per map.
+
+    Returns
+    -------
+    list of dict
+        One row per map with :data:`SWEEP_COLUMNS`.
+    """
+    alg = "dijkstra" if heuristic == "zero" else "astar"
+    astar(GridMap.empty(3, 3), (0, 0), (2, 2), heuristic=heuristic)  # compile outside the clock
+    rows = []
+    for q in _queries(sizes, densities, seeds):
+        run = lambda: astar(q.grid, q.start, q.goal, heuristic=heuristic)  # noqa: E731
+        t1, res = median_time(run, 1)
+        reps = _repeats_for(q.size**2, budget_s, t1, 3, max_repeats)
+        t, res = median_time(run, reps)
+        rows.append(_row(alg, q, length=res.length, expanded=res.expanded, pushes=res.pushes, repeats=reps, wall_ms=1e3 * t))
+    return rows
+
+
+def sweep_improved(
+    sizes: Sequence[int] = SWEEP_SIZES["improved"],
+    densities: Sequence[float] = SWEEP_DENSITIES,
+    seeds: Sequence[int] = (0,),
+    *,
+    budget_s: float = 0.5,
+    max_repeats: int = 21,
+) -> list[dict]:
+    """Time :func:`agvpaper.keypoints.improved_astar` (A* plus key-point selection) on random maps.
+
+    Same maps and columns as :func:`sweep_astar`; ``expanded`` and ``pushes`` are those of the
+    underlying A* search, ``length`` the key-point path's.
+    """
+    from .keypoints import improved_astar
+
+    improved_astar(GridMap.empty(3, 3), (0, 0), (2, 2))  # compile / warm up
+    rows = []
+    for q in _queries(sizes, densities, seeds):
+        run = lambda: improved_astar(q.grid, q.start, q.goal)  # noqa: E731
+        t1, res = median_time(run, 1)
+        reps = _repeats_for(q.size**2, budget_s, t1, 3, max_repeats)
+        t, res = median_time(run, reps)
+        rows.append(
+            _row("improved", q, length=res.metrics.length, expanded=res.astar.expanded, pushes=res.astar.pushes,
+                 repeats=reps, wall_ms=1e3 * t)
+        )
+    return rows
+
+
+def sweep_aco(
+    sizes: Sequence[int] = SWEEP_SIZES["aco"],
+    densities: Sequence[float] = SWEEP_DENSITIES,
+    seeds: Sequence[int] = (0,),
+    *,
+    ants: int = 50,
+    iterations: int = 100,
+    budget_s: float = 20.0,
+    max_repeats: int = 5,
+    iteration_cap: dict[int, int] | None = None,
+) -> list[dict]:
+    """Time :func:`agvpaper.aco.aco` (the paper's parameters by default) on random maps.
+
+    Each repeat uses a different seed (``seed * 1000 + repeat``); ``wall_ms`` is the median of
+    the runs' own ``wall_time_s`` and ``length`` the median path length (NaN when no ant reached
+    the goal). ``iteration_cap`` maps a side length to a smaller iteration count for maps where
+    the full run would not fit the budget; the ``iterations`` column records what was run.
+    """
+    from .aco import aco
+
+    aco(GridMap.empty(4, 4), (0, 0), (3, 3), ants=2, iterations=2, seed=0)  # compile / warm up
+    cap = dict(iteration_cap or {})
+    rows = []
+    for q in _queries(sizes, densities, seeds):
+        its = int(min(iterations, cap.get(q.size, iterations)))
+        walls, lengths = [], []
+        found = False
+        reps = 0
+        spent = 0.0
+        while reps < max_repeats and (reps == 0 or spent + spent / reps <= budget_s):
+            try:
+                res = aco(q.grid, q.start, q.goal, ants=ants, iterations=its, seed=q.seed * 1000 + reps)
+                walls.append(res.wall_time_s)
+                lengths.append(res.length)
+                found = True
+            except AgvPaperError as exc:  # no ant reached the goal
+                walls.append(getattr(exc, "wall_time_s", math.nan))
+            reps += 1
+            spent = float(np.nansum(walls))
+        rows.append(
+            _row("aco", q, found=found, length=float(np.median(lengths)) if lengths else math.nan,
+                 ants=ants, iterations=its, repeats=reps, wall_ms=1e3 * float(np.nanmedian(walls)) if np.isfinite(walls).any() else math.nan)
+        )
+    return rows
+
+
+def run_sweep(*, algorithms: Sequence[str] = ("astar", "dijkstra", "improved", "aco"), progress: bool = False, **aco_kwargs):
+    """The whole default sweep as a DataFrame with :data:`SWEEP_COLUMNS` (minutes; see module doc)."""
+    import pandas as pd
+
+    rows: list[dict] = []
+    for alg in algorithms:
+        t0 = time.perf_counter()
+        if alg == "astar":
+            rows += sweep_astar()
+        elif alg == "dijkstra":
+            rows += sweep_astar(SWEEP_SIZES["dijkstra"], heuristic="zero")
+        elif alg == "improved":
+            rows += sweep_improved()
+        elif alg == "aco":
+            rows += sweep_aco(**aco_kwargs)
+        else:
+            raise ValueError(f"unknown algorithm {alg!r}")
+        if progress:
+            print(f"  sweep {alg}: {time.perf_counter() - t0:.1f} s", flush=True)
+    return pd.DataFrame(rows, columns=SWEEP_COLUMNS)
+
+
+def rerun_sweep():
+    """Recompute ``data/results/complexity_sweep.csv`` (a few minutes on two cores)."""
+    from .figures import save_table
+
+    return save_table(run_sweep(progress=True), "complexity_sweep", float_format="%.6g")
+
+
+def load_sweep():
+    """The cached sweep, ``data/results/complexity_sweep.csv``, as a DataFrame."""
+    import pandas as pd
+
+    from .paths import results_dir
+
+    path = results_dir() / "complexity_sweep.csv"
+    if not path.exists():
+        raise FileNotFoundError(f"{path} is missing; run 'python -m agvpaper reproduce --rerun --only fig13_complexity_measured'")
+    return pd.read_csv(path)
+
+
+# --- Table 4: the paper's two queries on the 20x20 maps ------------------------------------
+
+
+def table4_maps() -> dict[str, GridMap]:
+    """The 20x20 maps Table 4 is timed on: the canonical ones and any ``paper_reconstructed*``."""
+    from .mapio import read_map
+    from .paths import maps_dir
+
+    d = maps_dir()
+    names = sorted(p for p in d.glob("canonical_aco_20x20_*.txt")) + sorted(d.glob("paper_reconstructed*.txt"))
+    return {p.stem: read_map(p) for p in names}
+
+
+def time_paper_queries(
+    maps: dict[str, GridMap] | None = None,
+    *,
+    improved_repeats: int = 51,
+    aco_repeats: int = 5,
+    ants: int = 50,
+    iterations: int = 100,
+):
+    """Median wall time of improved A* and the ant colony on the paper's two queries (Table 4).
+
+    Improved A* is timed around the whole call (A* search plus key-point selection); the ant
+    colony reports its own ``wall_time_s``; each ACO repeat uses its own seed (0, 1, ...).
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per map, query and algorithm with :data:`TABLE4_COLUMNS`; ``wall_ms`` is the
+        median, ``length`` and ``turns`` are the improved path's or the median over ACO runs.
+    """
+    import pandas as pd
+
+    from .aco import aco
+    from .keypoints import improved_astar
+    from .reported import queries
+
+    maps = table4_maps() if maps is None else maps
+    qs = queries()
+    improved_astar(GridMap.empty(3, 3), (0, 0), (2, 2))
+    aco(GridMap.empty(4, 4), (0, 0), (3, 3), ants=2, iterations=2, seed=0)
+    rows = []
+    for mname, grid in maps.items():
+        for qname, (s, g) in qs.items():
+            try:
+                t, res = median_time(lambda: improved_astar(grid, s, g), improved_repeats)
+                rows.append(dict(map=mname, query=qname, algorithm="improved", found=True, length=res.metrics.length,
+                                 turns=res.metrics.turns, repeats=improved_repeats, ants=0, iterations=0, wall_ms=1e3 * t))
+            except AgvPaperError:
+                rows.append(dict(map=mname, query=qname, algorithm="improved", found=False, length=math.nan,
+                                 turns=-1, repeats=0, ants=0, iterations=0, wall_ms=math.nan))
+            walls, lengths, turns = [], [], []
+            for r in range(aco_repeats):
+                try:
+                    res = aco(grid, s, g, ants=ants, iterations=iterations, seed=r)
+                except AgvPaperError:
+                    continue
+                walls.append(res.wall_time_s)
+                lengths.append(res.length)
+                turns.append(_turns_of(res))
+            rows.append(dict(map=mname, query=qname, algorithm="aco", found=bool(walls),
+                             length=float(np.median(lengths)) if lengths else math.nan,
+                             turns=float(np.median(turns)) if turns else math.nan, repeats=aco_repeats, ants=ants,
+                             iterations=iterations, wall_ms=1e3 * float(np.median(walls)) if walls else math.nan))
+    return pd.DataFrame(rows, columns=TABLE4_COLUMNS)
+
+
+def _turns_of(res) -> float:
+    from .metrics import path_metrics
+
+    m = getattr(res, "metrics", None)
+    if m is not None:
+        return float(m.turns)
+    path = getattr(res, "path", None)
+    return float(path_metrics(path).turns) if path else math.nan
+
+
+def rerun_table4_timings():
+    """Recompute ``data/results/table4_timings.csv``."""
+    from .figures import save_table
+
+    return save_table(time_paper_queries(), "table4_timings", float_format="%.6g")
+
+
+def load_table4_timings():
+    """The cached Table 4 timings, ``data/results/table4_timings.csv``."""
+    import pandas as pd
+
+    from .paths import results_dir
+
+    path = results_dir() / "table4_timings.csv"
+    if not path.exists():
+        raise FileNotFoundError(f"{path} is missing; run 'python -m agvpaper reproduce --rerun --only table4_timings'")
+    return pd.read_csv(path)

@@ -1,0 +1,210 @@
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from scipy.sparse.csgraph import dijkstra
+
+from agvpaper import GridMap, InvalidQueryError, NoPathError, astar, path_metrics, read_movingai_map, read_movingai_scenarios
+from agvpaper.paths import movingai_dir
+
+from ._grids import grid_graph, grid_queries
+
+SQ2 = math.sqrt(2)
+
+
+def test_open_map_diagonal():
+    g = GridMap.empty(5, 5)
+    r = astar(g, (0, 0), (4, 4))
+    assert r.path == [(i, i) for i in range(5)]
+    assert r.length == pytest.approx(4 * SQ2)
+
+
+def test_start_equals_goal():
+    r = astar(GridMap.empty(3, 3), (1, 1), (1, 1))
+    assert r.path == [(1, 1)] and r.length == 0 and r.expanded == 1
+
+
+def test_corner_rule_on_a_diagonal_gap():
+    # two obstacles touching at a corner; the only short way is through the corner
+    g = GridMap([[0, 1], [1, 0]])
+    assert astar(g, (0, 0), (1, 1), corner_cutting=True).path == [(0, 0), (1, 1)]
+    with pytest.raises(NoPathError, match=r"no path from start \(0, 0\) to goal \(1, 1\)"):
+        astar(g, (0, 0), (1, 1), corner_cutting=False)
+
+
+def test_one_blocked_side_forbids_the_diagonal_without_corner_cutting():
+    g = GridMap([[0, 1], [0, 0]])  # (1, 0) blocked
+    assert astar(g, (0, 0), (1, 1), corner_cutting=False).length == 2.0
+    assert astar(g, (0, 0), (1, 1), corner_cutting=True).length == pytest.approx(SQ2)
+
+
+def test_four_connectivity_is_manhattan_on_open_map():
+    r = astar(GridMap.empty(6, 4), (0, 0), (5, 3), connectivity=4)
+    assert r.length == 8 and len(r.path) == 9
+    assert all(abs(a[0] - b[0]) + abs(a[1] - b[1]) == 1 for a, b in zip(r.path, r.path[1:]))
+
+
+def test_wall_gives_no_path_error_with_reach_count():
+    g = GridMap([[0, 1, 0], [0, 1, 0], [0, 1, 0]])
+    with pytest.raises(NoPathError, match=r"3 cells reachable"):
+        astar(g, (0, 0), (2, 2))
+
+
+@pytest.mark.parametrize(
+    "kwargs, fragment",
+    [
+        (dict(start=(0, 5)), r"start \(0, 5\) is off the map"),
+        (dict(goal=(1, 1)), r"goal \(1, 1\) is on an obstacle"),
+        (dict(start=(0.5, 0)), "not an integer"),
+        (dict(start=(float("nan"), 0)), "not finite"),
+        (dict(connectivity=6), "connectivity must be 4 or 8"),
+        (dict(connectivity=True), "connectivity must be 4 or 8"),
+        (dict(heuristic="chebyshev"), "unknown heuristic"),
+        (dict(tie_break="random"), "unknown tie_break"),
+    ],
+)
+def test_invalid_queries(kwargs, fragment):
+    g = GridMap([[0, 0, 0], [0, 1, 0], [0, 0, 0]])
+    args = dict(start=(0, 0), goal=(2, 2))
+    args.update(kwargs)
+    s, t = args.pop("start"), args.pop("goal")
+    with pytest.raises(InvalidQueryError, match=fragment):
+        astar(g, s, t, **args)
+
+
+def test_grid_must_be_gridmap():
+    with pytest.raises(InvalidQueryError, match="grid must be a GridMap"):
+        astar(np.zeros((3, 3)), (0, 0), (1, 1))
+
+
+def test_tie_break_changes_only_the_choice_among_equal_paths():
+    g = GridMap.empty(6, 6)
+    a = astar(g, (0, 0), (5, 2), connectivity=4, tie_break="fifo")
+    b = astar(g, (0, 0), (5, 2), connectivity=4, tie_break="lifo")
+    assert a.length == b.length == 7
+    # FIFO explores ties breadth-first and expands more nodes than LIFO on an open map
+    assert a.expanded > b.expanded
+
+
+def test_trace_tables_follow_fig2_and_fig3():
+    # 3x3 map, centre blocked: hand-checked first steps from (0, 0) to (2, 2), 8-connected,
+    # no corner cutting. Children of (0,0): E (1,0) and N (0,1) only (NE is a cut corner).
+    g = GridMap([[0, 0, 0], [0, 1, 0], [0, 0, 0]])
+    r = astar(g, (0, 0), (2, 2), trace=True)
+    ev = r.events
+    assert (ev[0].kind, ev[0].cell, ev[0].g) == ("open", (0, 0), 0.0)
+    assert ev[0].f == pytest.approx(math.hypot(2, 2))
+    assert (ev[1].kind, ev[1].cell) == ("close", (0, 0))
+    assert [(e.kind, e.cell, e.parent) for e in ev[2:4]] == [("open", (1, 0), (0, 0)), ("open", (0, 1), (0, 0))]
+    open_rows, closed = r.tables(1)
+    assert closed == [(0, 0)]
+    # both children have G = 1 and F = 1 + sqrt(5); FIFO keeps insertion order
+    assert [c for c, _, _ in open_rows] == [(1, 0), (0, 1)]
+    assert all(f == pytest.approx(1 + math.sqrt(5)) for _, _, f in open_rows)
+    final_open, final_closed = r.tables(r.expanded)
+    assert final_closed[-1] == (2, 2) and len(final_closed) == r.expanded
+
+
+def test_tables_needs_trace():
+    with pytest.raises(ValueError, match="trace=True"):
+        astar(GridMap.empty(2, 2), (0, 0), (1, 1)).tables(1)
+
+
+def test_length_matches_path_metrics():
+    g = GridMap.from_rectangles(10, 10, [(2, 2, 5, 1), (6, 3, 1, 5)])
+    r = astar(g, (0, 0), (9, 9))
+    assert path_metrics(r.path).length == pytest.approx(r.length, abs=1e-9)
+
+
+# --- outside truth 1: scipy's Dijkstra on an independently built graph -------------------------
+
+
+def _check_path(g, r, s, t, connectivity, corner_cutting):
+    assert r.path[0] == s and r.path[-1] == t
+    for (x0, y0), (x1, y1) in zip(r.path, r.path[1:]):
+        dx, dy = x1 - x0, y1 - y0
+        assert max(abs(dx), abs(dy)) == 1
+        if connectivity == 4:
+            assert abs(dx) + abs(dy) == 1
+        if dx and dy and not corner_cutting:
+            assert not g.blocked[y0, x1] and not g.blocked[y1, x0]
+    assert not any(g.blocked[y, x] for x, y in r.path)
+
+
+@settings(max_examples=150)
+@given(
+    q=grid_queries(max_size=14),
+    connectivity=st.sampled_from([4, 8]),
+    corner_cutting=st.booleans(),
+    heuristic=st.sampled_from(["euclidean", "octile", "zero", "manhattan"]),
+    tie_break=st.sampled_from(["fifo", "lifo", "min-h"]),
+)
+def test_astar_length_equals_scipy_dijkstra(q, connectivity, corner_cutting, heuristic, tie_break):
+    g, s, t = q
+    if heuristic == "manhattan" and connectivity == 8:
+        heuristic = "octile"  # manhattan is inadmissible with diagonals
+    W = g.width
+    dist = dijkstra(grid_graph(g, connectivity, corner_cutting), indices=s[1] * W + s[0])[t[1] * W + t[0]]
+    if not np.isfinite(dist):
+        with pytest.raises(NoPathError):
+            astar(g, s, t, connectivity=connectivity, corner_cutting=corner_cutting, heuristic=heuristic)
+        return
+    r = astar(g, s, t, connectivity=connectivity, corner_cutting=corner_cutting, heuristic=heuristic, tie_break=tie_break)
+    assert r.length == pytest.approx(dist, abs=1e-9)
+    assert path_metrics(r.path).length == pytest.approx(dist, abs=1e-9)
+    _check_path(g, r, s, t, connectivity, corner_cutting)
+    assert r.reopened == 0  # the Euclidean/octile heuristics are consistent
+
+
+# --- outside truth 2: Moving AI optimal lengths --------------------------------------------------
+
+SMALL = ["empty-32-32", "random-32-32-10", "room-32-32-4", "maze-32-32-2"]
+LARGE = ["den312d", "Boston_0_256", "maze512-32-9"]
+
+
+def _scen_path(name):
+    d = movingai_dir()
+    p = d / f"{name}-random-1.scen"
+    return p if p.exists() else d / f"{name}.map.scen"
+
+
+def _check_scenarios(name, rows):
+    g = read_movingai_map(movingai_dir() / f"{name}.map")
+    worst = 0.0
+    for sc in rows:
+        assert (sc.width, sc.height) == (g.width, g.height)
+        r = astar(g, sc.start, sc.goal, connectivity=8, corner_cutting=False)
+        worst = max(worst, abs(r.length - sc.optimal_length))
+    assert worst < 1e-6, f"{name}: worst deviation {worst}"
+
+
+@pytest.mark.parametrize("name", SMALL)
+def test_movingai_small_maps_every_row(name):
+    rows = read_movingai_scenarios(_scen_path(name))
+    assert len(rows) > 300
+    _check_scenarios(name, rows)
+
+
+@pytest.mark.parametrize("name", LARGE)
+def test_movingai_large_maps_sample(name):
+    rows = read_movingai_scenarios(_scen_path(name))
+    step = max(1, len(rows) // 120)
+    sample = rows[::step]
+    assert len(sample) >= 100
+    _check_scenarios(name, sample)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", ["den312d", "Boston_0_256"])
+def test_movingai_large_maps_every_row(name):
+    _check_scenarios(name, read_movingai_scenarios(_scen_path(name)))
+
+
+def test_corner_cutting_breaks_the_movingai_convention():
+    # sanity of the outside truth: with corner cutting some lengths must come out shorter
+    g = read_movingai_map(movingai_dir() / "maze-32-32-2.map")
+    rows = read_movingai_scenarios(_scen_path("maze-32-32-2"))[:60]
+    diffs = [sc.optimal_length - astar(g, sc.start, sc.goal, corner_cutting=True).length for sc in rows]
+    assert max(diffs) > 0.1 and min(diffs) > -1e-6

@@ -1,0 +1,48 @@
+import subprocess
+import sys
+
+import pytest
+
+from agvpaper.__main__ import main
+from agvpaper.paths import maps_dir
+
+
+def test_plan_prints_metrics(capsys):
+    assert main(["plan", str(maps_dir() / "canonical_aco_20x20_bottom.txt"), "--start", "12", "1", "--goal", "0", "17", "--corner-cutting"]) == 0
+    out = capsys.readouterr().out
+    assert "nodes=19" in out and "length=22.14" in out
+
+
+@pytest.mark.parametrize(
+    "argv, fragment",
+    [
+        (["plan", "MAP", "--start", "6", "0", "--goal", "0", "17"], "start (6, 0) is on an obstacle"),
+        (["plan", "MAP", "--start", "0", "0", "--goal", "30", "17"], "goal (30, 17) is off the map"),
+        (["plan", "nope.txt", "--start", "0", "0", "--goal", "1", "1"], "no such file"),
+        (["reproduce", "--only", "no-such-artefact"], "no artefact named 'no-such-artefact'"),
+    ],
+)
+def test_errors_are_one_line_and_exit_2(capsys, argv, fragment):
+    argv = [str(maps_dir() / "canonical_aco_20x20_bottom.txt") if a == "MAP" else a for a in argv]
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert fragment in err
+    assert err.count("\n") == 1 and err.startswith("agvpaper: error:")
+
+
+def test_module_entry_point_runs_without_traceback(tmp_path):
+    bad = tmp_path / "bad.txt"
+    bad.write_text("# first-row: top\n0 1\n1\n")
+    p = subprocess.run([sys.executable, "-m", "agvpaper", "plan", str(bad), "--start", "0", "0", "--goal", "1", "1"],
+                       capture_output=True, text=True)
+    assert p.returncode == 2
+    assert "Traceback" not in p.stderr and "bad.txt:3: row has 1 cells" in p.stderr
+
+
+def test_reproduce_list_names_every_artefact(capsys):
+    from agvpaper.reproduce import all_artefacts
+
+    assert main(["reproduce", "--list"]) == 0
+    out = capsys.readouterr().out
+    for art in all_artefacts():
+        assert art.name in out
