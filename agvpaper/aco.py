@@ -20,6 +20,11 @@ follows them step by step:
 * the answer is the shortest path found over all rounds; among equally short paths the first
   found (earliest round, lowest ant number) is kept, as the MATLAB program's strict ``<`` does.
 
+We read the program's source (``yiqun2.m`` and ``G2D.m`` of github.com/xuedidi/path_planning,
+commit ab93a765) to check the walk: its in-loop tabu filter has an index slip (``DW(j)`` for
+``DW(DW1(j))``) that never fires, because the adjacency entries towards visited cells were
+zeroed just before; the walk it performs is the one described above.
+
 Moves cost 1 (straight) and ``sqrt(2)`` (diagonal). The canonical program allows a diagonal
 move whenever both end cells are free, i.e. it *cuts corners*; ``corner_cutting=True`` is
 therefore the default here (unlike :func:`agvpaper.astar.astar`, whose default is False);
@@ -27,17 +32,22 @@ therefore the default here (unlike :func:`agvpaper.astar.astar`, whose default i
 
 Vectorization: all ants of a round step together; numpy masks mark the ants still walking (dead
 and arrived ants drop out of the index array of walkers), so the hot path has no per-ant Python
-loop. The walkers' path lengths are kept as integer counts of straight and diagonal moves, so
-equally long paths have bit-identical lengths and ties are resolved exactly.
+loop; the pheromone update is one ``np.add.at`` over the used edges. Path lengths are computed
+from integer counts of straight and diagonal moves, so equally long paths have bit-identical
+lengths and ties between them are resolved exactly. A full run with the defaults (K = 100,
+M = 50) on the 20x20 maps takes 0.15-0.3 s of CPU time (``benchmarks/bench_aco.py``).
 
 Numerical care: the weights ``Tau^alpha Eta^beta`` are formed in the log domain,
 ``alpha log Tau + beta log Eta``, and shifted by each walker's row maximum before ``exp``, so the
 largest candidate weight is exactly 1 and nothing underflows to an all-zero row, whatever
 ``beta``. The wheel picks the first candidate whose cumulative weight exceeds ``r * total``
-(``r`` uniform in [0, 1)); zero-weight entries (non-candidates) are never chosen. If every
-candidate of a walker has pheromone exactly 0 (only possible with ``rho = 1`` or after Tau
-underflows to 0, when the MATLAB program would divide 0 by 0), the pheromone factor is taken as
-equal for all candidates and the choice is by ``Eta^beta`` alone.
+(``r`` uniform in [0, 1)); entries of weight 0 (non-candidates, and candidates whose
+pheromone is 0 while another's is not) are never chosen. If every candidate of a walker has
+pheromone exactly 0 (only possible with ``rho = 1`` or after Tau underflows to 0, when the
+MATLAB program would divide 0 by 0), the pheromone factor is taken as equal for all candidates
+and the choice is by ``Eta^beta`` alone. Ties need no rule: equal weights get equal shares of
+the wheel, in the order of :data:`~agvpaper.astar.DIRECTIONS` (the MATLAB program orders them by
+cell number; with a different random stream the order does not change the distribution).
 """
 
 from __future__ import annotations
@@ -64,6 +74,9 @@ ETA_GOAL = 100.0
 _SQRT2 = math.sqrt(2.0)
 _DX = np.array([d[0] for d in DIRECTIONS], dtype=np.int64)
 _DY = np.array([d[1] for d in DIRECTIONS], dtype=np.int64)
+#: direction index of a move (dx, dy), looked up at ``(dy + 1) * 3 + (dx + 1)``
+_DIR_LUT = np.full(9, -1, dtype=np.int64)
+_DIR_LUT[(_DY + 1) * 3 + (_DX + 1)] = np.arange(8)
 
 
 @dataclass(frozen=True)
@@ -91,17 +104,21 @@ class AcoResult:
         The integer seed given, or None (no seed, or a Generator passed).
     best_iteration : int
         0-based iteration in which the best path was first found.
+    tau : ndarray, shape (n_cells, 8)
+        The pheromone per directed edge after the last iteration (0 on moves that are not
+        allowed; row ``y * width + x``, column ``k`` the move ``DIRECTIONS[k]``).
     """
 
     path: list[Cell]
     length: float
     metrics: PathMetrics
-    best_length_per_iter: np.ndarray = field(repr=False)
-    mean_length_per_iter: np.ndarray = field(repr=False)
-    dead_share_per_iter: np.ndarray = field(repr=False)
+    best_length_per_iter: np.ndarray = field(repr=False, compare=False)
+    mean_length_per_iter: np.ndarray = field(repr=False, compare=False)
+    dead_share_per_iter: np.ndarray = field(repr=False, compare=False)
     wall_time_s: float = field(compare=False)
     seed: int | None = None
     best_iteration: int = 0
+    tau: np.ndarray | None = field(default=None, repr=False, compare=False)
 
 
 # --- small pure pieces ------------------------------------------------------------------------
@@ -365,76 +382,89 @@ def aco(
     best_iter = -1
     rows = np.arange(M)
 
+    # per-ant tabu list as a flat additive penalty, 0 (allowed) or -inf (visited / off-map)
+    stride = n + 1
+    pen0 = np.zeros((M, stride))
+    pen0[:, n] = -np.inf
+    pen0[:, s] = -np.inf
+    pen0 = pen0.ravel()
+
     for it in range(K):
-        # pheromone factor of every directed edge, once per iteration (log domain)
+        # log of the pheromone factor of every directed edge, once per iteration
         if alpha == 0:
             log_tau_a = np.where(ok, 0.0, -np.inf)
         else:
             with np.errstate(divide="ignore"):
                 log_tau_a = alpha * np.log(tau)
             log_tau_a[~ok] = -np.inf
-        logw_table = log_tau_a + eta_nb
+        logw_table = log_tau_a + eta_nb  # (n, 8), -inf where the move is not allowed
 
-        pos = np.full(M, s, dtype=np.int64)
-        visited = np.zeros((M, n + 1), dtype=bool)
-        visited[:, n] = True
-        visited[:, s] = True
-        cells = np.empty((M, max_steps), dtype=np.int64)
+        pen = pen0.copy()
+        cells = np.empty((M, max_steps), dtype=np.int64)  # cells[a, i]: ant a's i-th cell
         cells[:, 0] = s
-        dirs = np.empty((M, max_steps), dtype=np.int64)
-        nsteps = np.zeros(M, dtype=np.int64)
-        ndiag = np.zeros(M, dtype=np.int64)
+        nsteps = np.zeros(M, dtype=np.int64)  # moves made by the ants that arrived
         arrived = np.zeros(M, dtype=bool)
-        if s == t:
-            arrived[:] = True
-            walkers = rows[:0]
-        else:
-            walkers = rows
+        walkers = rows[:0] if s == t else rows
+        arrived[:] = s == t
+        cur = np.full(walkers.size, s, dtype=np.int64)
+        base = walkers[:, None] * stride
+        step = 0
+        # all walkers move in lockstep, so after `step` moves each has made exactly `step`
         while walkers.size:
-            cur = pos[walkers]
             nb = nid[cur]
-            logw = logw_table[cur]
-            logw[visited[walkers[:, None], nb]] = -np.inf
-            alive = (logw > -np.inf).any(axis=1)
+            idx = base + nb
+            logw = logw_table[cur] + pen[idx]
+            mx = logw.max(axis=1)
+            alive = mx > -np.inf
             if not alive.all():
                 if alpha != 0:
                     # a walker whose candidates all have Tau == 0 (log weight -inf) is not
                     # dead: it chooses by Eta^beta alone
                     lost = np.flatnonzero(~alive)
-                    open_ = ok[cur[lost]] & ~visited[walkers[lost, None], nb[lost]]
+                    open_ = ok[cur[lost]] & (pen[idx[lost]] == 0)
                     zero = open_.any(axis=1)
                     if zero.any():
                         z = lost[zero]
-                        sub = eta_nb[cur[z]]
-                        sub[~open_[zero]] = -np.inf
-                        logw[z] = sub
+                        logw[z] = np.where(open_[zero], eta_nb[cur[z]], -np.inf)
+                        mx[z] = logw[z].max(axis=1)
                         alive[z] = True
-            if not alive.all():  # ants with no unvisited free neighbour die here
-                walkers, cur, nb, logw = walkers[alive], cur[alive], nb[alive], logw[alive]
-                if not walkers.size:
-                    break
-            w = np.exp(logw - logw.max(axis=1, keepdims=True))
-            cum = np.cumsum(w, axis=1)
-            r = rng.random(walkers.size) * cum[:, -1]
+                if not alive.all():  # ants with no unvisited free neighbour die here
+                    walkers, cur, nb, logw, mx, base = (
+                        walkers[alive], cur[alive], nb[alive], logw[alive], mx[alive], base[alive]
+                    )
+                    if not walkers.size:
+                        break
+            cum = np.exp(logw - mx[:, None]).cumsum(axis=1)
+            total = cum[:, -1]
+            # r < total strictly (r * total can round up to total when total is a power of 2)
+            r = np.minimum(rng.random(walkers.size) * total, np.nextafter(total, 0.0))
             k = (cum > r[:, None]).argmax(axis=1)
-            nxt = nb[np.arange(walkers.size), k]
-            st = nsteps[walkers]
-            dirs[walkers, st] = k
-            cells[walkers, st + 1] = nxt
-            nsteps[walkers] = st + 1
-            ndiag[walkers] += k >= 4
-            visited[walkers, nxt] = True
-            pos[walkers] = nxt
+            nxt = nb[rows[: walkers.size], k]
+            step += 1
+            cells[walkers, step] = nxt
+            pen[base[:, 0] + nxt] = -np.inf
             done = nxt == t
             if done.any():
                 arrived[walkers[done]] = True
-                walkers = walkers[~done]
+                nsteps[walkers[done]] = step
+                keep = ~done
+                walkers, nxt, base = walkers[keep], nxt[keep], base[keep]
+            cur = nxt
 
         dead_share[it] = 1.0 - arrived.mean()
         if not arrived.any():
             continue
         ids = rows[arrived]
-        L = (nsteps[ids] - ndiag[ids]) + ndiag[ids] * _SQRT2
+        T = int(nsteps[ids].max())
+        path_cells = cells[ids, : T + 1]
+        used = np.arange(T)[None, :] < nsteps[ids][:, None]
+        src = path_cells[:, :-1][used]
+        dst = path_cells[:, 1:][used]
+        dd = _DIR_LUT[(dst // W - src // W + 1) * 3 + (dst % W - src % W + 1)]
+        ndiag = np.zeros(len(ids), dtype=np.int64)
+        np.add.at(ndiag, np.nonzero(used)[0], dd >= 4)
+        # lengths as integer move counts: equally long paths get bit-identical lengths
+        L = (nsteps[ids] - ndiag) + ndiag * _SQRT2
         j = int(np.argmin(L))  # first of the shortest
         best_len[it] = L[j]
         mean_len[it] = L.mean()
@@ -443,11 +473,7 @@ def aco(
             best_path_ids = cells[ids[j], : nsteps[ids[j]] + 1].copy()
             best_iter = it
         # ant-cycle update over the edges of the arrived ants
-        used = np.arange(max_steps)[None, :] < nsteps[ids][:, None]
-        src = cells[ids][used]
-        dd = dirs[ids][used]
-        amt = np.broadcast_to((q / np.where(L > 0, L, 1.0))[:, None], used.shape)[used]
-        dst = nid[src, dd]
+        amt = np.repeat(q / np.where(L > 0, L, 1.0), nsteps[ids])
         tau = _update(tau, src, dd, dst, amt, rho)  # the same update as deposit()
 
     if best_path_ids is None:
@@ -474,4 +500,5 @@ def aco(
         wall_time_s=time.perf_counter() - t0,
         seed=seed_out,
         best_iteration=best_iter,
+        tau=tau,
     )

@@ -80,6 +80,7 @@ __all__ = [
     "segment_hits_cell_paper",
     "segment_hits_cell_safe",
     "blocking_cells",
+    "obstacle_corners_on_segment",
     "line_of_sight",
     "check_line_of_sight_mode",
 ]
@@ -292,8 +293,11 @@ def segments_cross_strict(p1, p2, p3, p4) -> bool:
 def segments_cross_as_printed(p1, p2, p3, p4) -> bool:
     """Eqs. 8-11 exactly as printed (``c1 = P3P2 x P3P4``, ``c2 = P3P2 x P3P1``). Contrast only.
 
-    It disagrees with the true answer, e.g. for ``P1 = (0, 0)``, ``P2 = (10, 0)``,
-    ``P3 = (1, 1)``, ``P4 = (2, -1)``, which cross at ``(1.5, 0)``:
+    As printed, the test can never report a proper crossing: when the segments cross, the four
+    points are in convex position with ``P1P2`` and ``P3P4`` as the diagonals, so ``P3P2`` is
+    a side of that quadrilateral and ``P1``, ``P4`` lie on the same side of it
+    (``c1 * c2 > 0``). What it does report are some non-crossing pairs. For example
+    ``P1 = (0, 0)``, ``P2 = (10, 0)``, ``P3 = (1, 1)``, ``P4 = (2, -1)`` cross at ``(1.5, 0)``:
 
     >>> segments_cross_strict((0, 0), (10, 0), (1, 1), (2, -1))
     True
@@ -498,8 +502,10 @@ def line_of_sight(grid: GridMap, a_cell, c_cell, mode: str = "safe") -> bool:
     grid : GridMap
         The occupancy grid.
     a_cell, c_cell : (x, y)
-        Integer cells on the map; the segment joins their centres. They need not be free (an
-        end cell that is an obstacle is simply one of the tested cells).
+        Integer cells on the map; the segment joins their centres. Key points are free cells.
+        An end cell that is an obstacle is one of the tested cells: ``"safe"`` always reports
+        it, ``"paper"`` only if the segment also strictly crosses one of its diagonals (a
+        segment that ends at the centre, where the diagonals meet, touches them only there).
     mode : {"safe", "paper"}
         ``"safe"`` (default): no obstacle's closed square touches the segment (a grazed corner
         blocks). ``"paper"``: no obstacle has a diagonal that the segment strictly crosses
@@ -590,3 +596,55 @@ def blocking_cells(grid: GridMap, a_cell, c_cell, mode: str = "safe") -> list[tu
         s = np.stack([cr(X0, Y0, X1, Y1, px, py) for px, py in ((ox, oy), (x1, oy), (x1, y1), (ox, y1))])
         hit = ~((s > 0).all(axis=0) | (s < 0).all(axis=0))
     return [(int(x), int(y)) for x, y in zip(ox[hit] // 2, oy[hit] // 2)]
+
+
+def obstacle_corners_on_segment(grid: GridMap, a_cell, c_cell) -> list[tuple[tuple[int, int], tuple[tuple[int, int], ...]]]:
+    """The grid corners on the segment between two cell centres that are obstacle vertices.
+
+    These are the points where the two tests can disagree: a segment through such a corner
+    touches the obstacle's closed square there (``"safe"`` blocks), yet need not cross any
+    diagonal strictly (``"paper"`` may pass).
+
+    Returns
+    -------
+    list of (corner, cells)
+        ``corner`` is the grid point ``(X, Y)`` (integers, paper units) and ``cells`` the
+        obstacle cells having it as a vertex, ordered by y then x; corners in order from
+        ``a_cell`` to ``c_cell``. Two diagonally opposite cells mean the segment passes where
+        two obstacles touch.
+
+    Examples
+    --------
+    >>> from agvpaper import GridMap
+    >>> g = GridMap([[0, 1, 0],
+    ...              [1, 0, 0],
+    ...              [0, 0, 0]])
+    >>> obstacle_corners_on_segment(g, (0, 0), (2, 2))
+    [((1, 1), ((1, 0), (0, 1)))]
+    """
+    import math
+
+    _check_grid(grid)
+    a = _check_in_bounds(grid, a_cell, "a_cell")
+    c = _check_in_bounds(grid, c_cell, "c_cell")
+    X0, Y0 = 2 * a[0] + 1, 2 * a[1] + 1
+    dX, dY = 2 * (c[0] - a[0]), 2 * (c[1] - a[1])
+    n = math.gcd(abs(dX), abs(dY))
+    out = []
+    if n == 0:
+        return out
+    sx, sy = dX // n, dY // n
+    for k in range(n + 1):
+        X, Y = X0 + k * sx, Y0 + k * sy
+        if X % 2 or Y % 2:
+            continue
+        cx, cy = X // 2, Y // 2
+        cells = tuple(
+            (x, y)
+            for y in (cy - 1, cy)
+            for x in (cx - 1, cx)
+            if 0 <= x < grid.width and 0 <= y < grid.height and grid.blocked[y, x]
+        )
+        if cells:
+            out.append(((cx, cy), cells))
+    return out

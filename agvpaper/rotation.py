@@ -283,9 +283,9 @@ def turn_instructions(
     points : sequence of (x, y)
         The path, e.g. the key points of :func:`agvpaper.improved_astar` (cells or cell
         centres: the turns are the same) or any polyline in the paper's units. Repeated
-        consecutive points are skipped; an inflection point is a point where the heading
-        changes (the same rule as :func:`agvpaper.path_metrics`, so
-        ``len(turn_instructions(p)) == path_metrics(p).turns``).
+        consecutive points are skipped (a turn is reported at the first of them). An
+        inflection point is a point where the heading changes (the same rule as
+        :func:`agvpaper.path_metrics`, so ``len(turn_instructions(p)) == path_metrics(p).turns``).
     method : {"geometry", "paper-table"}
         ``"geometry"``: the sign of the cross product ``AB x BC``. ``"paper-table"``:
         Table 1 as printed, applied to ``beta = alpha1 - alpha2`` and the y coordinates;
@@ -327,8 +327,8 @@ def turn_instructions(
         arr = np.asarray(points)
     except (TypeError, ValueError):
         raise InvalidQueryError("points must be a sequence of (x, y) pairs of numbers") from None
-    if arr.ndim != 2 or arr.shape[1:] != (2,) or arr.dtype.kind not in "biuf":
-        raise InvalidQueryError(f"points must be a sequence of (x, y) pairs of numbers, got shape {arr.shape}")
+    if arr.ndim != 2 or arr.shape[1:] != (2,) or arr.shape[0] == 0 or arr.dtype.kind not in "biuf":
+        raise InvalidQueryError(f"points must be a non-empty sequence of (x, y) pairs of numbers, got shape {arr.shape}")
     exact = arr.dtype.kind in "biu"
     if exact:
         pts = [(int(x), int(y)) for x, y in arr.tolist()]

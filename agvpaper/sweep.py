@@ -28,7 +28,7 @@ from typing import Callable, Iterable, Sequence
 import numpy as np
 
 from .astar import astar
-from .errors import AgvPaperError, InvalidQueryError
+from .errors import AgvPaperError, InvalidQueryError, NoPathError
 from .grid import Cell, GridMap
 
 __all__ = [
@@ -55,7 +55,7 @@ __all__ = [
 SWEEP_SIZES: dict[str, tuple[int, ...]] = {
     "astar": (20, 32, 64, 128, 256, 512, 1024),
     "dijkstra": (20, 32, 64, 128, 256, 512, 1024),
-    "improved": (20, 32, 64, 128, 256, 512),
+    "improved": (20, 32, 64, 128, 256, 512, 1024),
     "aco": (20, 32, 64, 128, 256),
 }
 #: Obstacle densities in the default sweep.
@@ -171,7 +171,7 @@ def _row(alg, q: RandomQuery, **kw) -> dict:
     row = dict(
         algorithm=alg, size=q.size, n=q.size * q.size, density=q.density, seed=q.seed,
         start_x=q.start[0], start_y=q.start[1], goal_x=q.goal[0], goal_y=q.goal[1],
-        found=True, length=math.nan, expanded=-1, pushes=-1, ants=0, iterations=0, repeats=0, wall_ms=math.nan,
+        found=1.0, length=math.nan, expanded=-1, pushes=-1, ants=0, iterations=0, repeats=0, wall_ms=math.nan,
     )
     row.update(kw)
     return row
@@ -264,41 +264,41 @@ def sweep_aco(
     *,
     ants: int = 50,
     iterations: int = 100,
-    budget_s: float = 20.0,
-    max_repeats: int = 5,
+    budget_s: float = 12.0,
+    max_repeats: int = 3,
     iteration_cap: dict[int, int] | None = None,
 ) -> list[dict]:
     """Time :func:`agvpaper.aco.aco` (the paper's parameters by default) on random maps.
 
-    Each repeat uses a different seed (``seed * 1000 + repeat``); ``wall_ms`` is the median of
-    the runs' own ``wall_time_s`` and ``length`` the median path length (NaN when no ant reached
-    the goal). ``iteration_cap`` maps a side length to a smaller iteration count for maps where
-    the full run would not fit the budget; the ``iterations`` column records what was run.
+    Each repeat uses its own seed (``1000 * seed + repeat``); repeats stop at ``max_repeats``
+    or when the next one would exceed ``budget_s`` for the map (at least one run). ``wall_ms``
+    is the median wall time of the calls, whether or not an ant arrived (on large maps most
+    ants die in dead ends); ``found`` is the share of runs in which some ant reached the goal
+    and ``length`` the median best length over those runs (NaN if none). ``iteration_cap``
+    maps a side length to a smaller iteration count, for maps where the full run would not fit
+    the budget; the ``iterations`` column records what was run.
     """
     from .aco import aco
 
-    aco(GridMap.empty(4, 4), (0, 0), (3, 3), ants=2, iterations=2, seed=0)  # compile / warm up
+    aco(GridMap.empty(4, 4), (0, 0), (3, 3), ants=2, iterations=2, seed=0)  # warm up
     cap = dict(iteration_cap or {})
     rows = []
     for q in _queries(sizes, densities, seeds):
         its = int(min(iterations, cap.get(q.size, iterations)))
         walls, lengths = [], []
-        found = False
         reps = 0
-        spent = 0.0
-        while reps < max_repeats and (reps == 0 or spent + spent / reps <= budget_s):
+        while reps < max_repeats and (reps == 0 or sum(walls) * (reps + 1) / reps <= budget_s):
+            t0 = time.perf_counter()
             try:
-                res = aco(q.grid, q.start, q.goal, ants=ants, iterations=its, seed=q.seed * 1000 + reps)
-                walls.append(res.wall_time_s)
+                res = aco(q.grid, q.start, q.goal, ants=ants, iterations=its, seed=1000 * q.seed + reps)
                 lengths.append(res.length)
-                found = True
-            except AgvPaperError as exc:  # no ant reached the goal
-                walls.append(getattr(exc, "wall_time_s", math.nan))
+            except NoPathError:  # no ant reached the goal in any iteration
+                pass
+            walls.append(time.perf_counter() - t0)
             reps += 1
-            spent = float(np.nansum(walls))
         rows.append(
-            _row("aco", q, found=found, length=float(np.median(lengths)) if lengths else math.nan,
-                 ants=ants, iterations=its, repeats=reps, wall_ms=1e3 * float(np.nanmedian(walls)) if np.isfinite(walls).any() else math.nan)
+            _row("aco", q, found=len(lengths) / reps, length=float(np.median(lengths)) if lengths else math.nan,
+                 ants=ants, iterations=its, repeats=reps, wall_ms=1e3 * statistics.median(walls))
         )
     return rows
 
@@ -340,7 +340,7 @@ def load_sweep():
 
     path = results_dir() / "complexity_sweep.csv"
     if not path.exists():
-        raise FileNotFoundError(f"{path} is missing; run 'python -m agvpaper reproduce --rerun --only fig13_complexity_measured'")
+        raise FileNotFoundError(f"{path} is missing; run 'python -m agvpaper reproduce --rerun --only fig13-complexity-measured'")
     return pd.read_csv(path)
 
 
@@ -364,17 +364,23 @@ def time_paper_queries(
     aco_repeats: int = 5,
     ants: int = 50,
     iterations: int = 100,
+    improved_options: dict | None = None,
+    aco_options: dict | None = None,
 ):
     """Median wall time of improved A* and the ant colony on the paper's two queries (Table 4).
 
-    Improved A* is timed around the whole call (A* search plus key-point selection); the ant
-    colony reports its own ``wall_time_s``; each ACO repeat uses its own seed (0, 1, ...).
+    Both are timed around the whole call: improved A* is :func:`agvpaper.astar` plus key-point
+    selection (``improved_options``, default ``line_of_sight="paper"`` as in the reproduction
+    of the paper's tables); the ant colony runs with the paper's parameters (50 ants, 100
+    iterations, the canonical program's defaults plus ``aco_options``) and one seed per repeat
+    (0, 1, ...). The first call of each is a warm-up (numba compilation) and is not counted.
 
     Returns
     -------
     pandas.DataFrame
-        One row per map, query and algorithm with :data:`TABLE4_COLUMNS`; ``wall_ms`` is the
-        median, ``length`` and ``turns`` are the improved path's or the median over ACO runs.
+        One row per map, query and algorithm with :data:`TABLE4_COLUMNS`: ``wall_ms`` is the
+        median over the repeats, ``found`` the share of runs that returned a path, ``length``
+        and ``turns`` those of the improved key-point path, or the medians over the ACO runs.
     """
     import pandas as pd
 
@@ -383,43 +389,37 @@ def time_paper_queries(
     from .reported import queries
 
     maps = table4_maps() if maps is None else maps
+    iopt = {"line_of_sight": "paper"} if improved_options is None else dict(improved_options)
+    aopt = {} if aco_options is None else dict(aco_options)
     qs = queries()
-    improved_astar(GridMap.empty(3, 3), (0, 0), (2, 2))
-    aco(GridMap.empty(4, 4), (0, 0), (3, 3), ants=2, iterations=2, seed=0)
+    improved_astar(GridMap.empty(3, 3), (0, 0), (2, 2), **iopt)
+    aco(GridMap.empty(4, 4), (0, 0), (3, 3), ants=2, iterations=2, seed=0, **aopt)
     rows = []
     for mname, grid in maps.items():
         for qname, (s, g) in qs.items():
             try:
-                t, res = median_time(lambda: improved_astar(grid, s, g), improved_repeats)
-                rows.append(dict(map=mname, query=qname, algorithm="improved", found=True, length=res.metrics.length,
+                t, res = median_time(lambda: improved_astar(grid, s, g, **iopt), improved_repeats)
+                rows.append(dict(map=mname, query=qname, algorithm="improved", found=1.0, length=res.metrics.length,
                                  turns=res.metrics.turns, repeats=improved_repeats, ants=0, iterations=0, wall_ms=1e3 * t))
-            except AgvPaperError:
-                rows.append(dict(map=mname, query=qname, algorithm="improved", found=False, length=math.nan,
-                                 turns=-1, repeats=0, ants=0, iterations=0, wall_ms=math.nan))
+            except AgvPaperError:  # start/goal on an obstacle of this map, or no path
+                rows.append(dict(map=mname, query=qname, algorithm="improved", found=0.0, length=math.nan,
+                                 turns=math.nan, repeats=0, ants=0, iterations=0, wall_ms=math.nan))
+                continue
             walls, lengths, turns = [], [], []
             for r in range(aco_repeats):
+                t0 = time.perf_counter()
                 try:
-                    res = aco(grid, s, g, ants=ants, iterations=iterations, seed=r)
-                except AgvPaperError:
-                    continue
-                walls.append(res.wall_time_s)
-                lengths.append(res.length)
-                turns.append(_turns_of(res))
-            rows.append(dict(map=mname, query=qname, algorithm="aco", found=bool(walls),
+                    res = aco(grid, s, g, ants=ants, iterations=iterations, seed=r, **aopt)
+                    lengths.append(res.length)
+                    turns.append(res.metrics.turns)
+                except NoPathError:
+                    pass
+                walls.append(time.perf_counter() - t0)
+            rows.append(dict(map=mname, query=qname, algorithm="aco", found=len(lengths) / aco_repeats,
                              length=float(np.median(lengths)) if lengths else math.nan,
                              turns=float(np.median(turns)) if turns else math.nan, repeats=aco_repeats, ants=ants,
-                             iterations=iterations, wall_ms=1e3 * float(np.median(walls)) if walls else math.nan))
+                             iterations=iterations, wall_ms=1e3 * statistics.median(walls)))
     return pd.DataFrame(rows, columns=TABLE4_COLUMNS)
-
-
-def _turns_of(res) -> float:
-    from .metrics import path_metrics
-
-    m = getattr(res, "metrics", None)
-    if m is not None:
-        return float(m.turns)
-    path = getattr(res, "path", None)
-    return float(path_metrics(path).turns) if path else math.nan
 
 
 def rerun_table4_timings():
@@ -437,5 +437,5 @@ def load_table4_timings():
 
     path = results_dir() / "table4_timings.csv"
     if not path.exists():
-        raise FileNotFoundError(f"{path} is missing; run 'python -m agvpaper reproduce --rerun --only table4_timings'")
+        raise FileNotFoundError(f"{path} is missing; run 'python -m agvpaper reproduce --rerun --only table4_comparison'")
     return pd.read_csv(path)

@@ -1,0 +1,444 @@
+"""Notebook 06 (Sec. 4.3, Table 3, Fig. 12): the ant colony baseline against the improved A*.
+
+The ant colony is random, so its side of Table 3 is a distribution over seeds: a seed sweep
+(:func:`run_seed_sweep`, at least 20 seeds per map and query) is cached in
+``data/results/aco_seed_sweep.csv`` (one row per run, with the best path) and
+``data/results/aco_seed_sweep_curves.csv`` (per-iteration best and mean length and dead-ant
+share). ``python -m agvpaper reproduce --rerun --only aco_seed_sweep`` recomputes both; every
+other artefact here reads the cache (and computes it if it is missing).
+
+Settings (the same for every map and query):
+
+* ant colony: the canonical program's defaults (:func:`agvpaper.aco.aco`: K = 100, M = 50,
+  alpha = 1, beta = 7, rho = 0.3, Q = 1, tau0 = 8, corner cutting allowed);
+* A* and improved A*: :data:`IMPROVED_OPTIONS`, i.e. 8-connected with corner cutting (the
+  canonical program's move rule, so both planners move alike, and the rule under which A*
+  reproduces the paper's q2 row on the bottom-oriented canonical map), the paper's
+  line-of-sight test as written, and the key-point loop with its final collinear pass
+  (``mode="complete"``: the paper's stated result, only key inflections left).
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+from pathlib import Path
+
+import numpy as np
+
+from ..aco import aco
+from ..astar import astar
+from ..errors import AgvPaperError
+from ..figures import save_figure, save_table
+from ..grid import GridMap, cell_centre
+from ..mapio import read_map
+from ..metrics import path_metrics
+from ..paths import figures_dir, maps_dir, results_dir
+from ..plotting import plot_cells_path, plot_grid, plot_path
+from ..reported import queries, reported_value
+from ..reproduce import Artefact
+
+__all__ = [
+    "SWEEP_SEEDS",
+    "ACO_OPTIONS",
+    "IMPROVED_OPTIONS",
+    "FIG12_SEED",
+    "comparison_maps",
+    "run_seed_sweep",
+    "rerun_seed_sweep",
+    "load_seed_sweep",
+    "load_seed_curves",
+    "sweep_summary",
+    "planner_rows",
+    "table3_frame",
+    "table3_display",
+    "claims_frame",
+    "fig12_aco_vs_improved",
+    "fig_aco_convergence",
+]
+
+#: Seeds of the sweep (>= 20 per map and query, as the issue asks).
+SWEEP_SEEDS: tuple[int, ...] = tuple(range(30))
+#: The ant colony's parameters: the canonical program's defaults.
+ACO_OPTIONS = dict(ants=50, iterations=100, alpha=1.0, beta=7.0, rho=0.3, q=1.0, tau0=8.0, corner_cutting=True)
+#: Options of A* and the improved A* in this comparison.
+IMPROVED_OPTIONS = dict(corner_cutting=True, line_of_sight="paper", mode="complete")
+#: The seed whose best path Fig. 12 draws (the first of the sweep; the sweep gives the spread).
+FIG12_SEED = 0
+
+SWEEP_CSV = "aco_seed_sweep"
+CURVES_CSV = "aco_seed_sweep_curves"
+
+
+def comparison_maps() -> dict[str, GridMap]:
+    """The maps of the comparison: the canonical map in both orientations, then any
+    ``data/maps/paper_reconstructed*.txt`` (the Table 2 notebook's reconstructions), by name."""
+    d = maps_dir()
+    files = [d / "canonical_aco_20x20_top.txt", d / "canonical_aco_20x20_bottom.txt"]
+    files += sorted(d.glob("paper_reconstructed*.txt"))
+    return {p.stem: read_map(p) for p in files if p.exists()}
+
+
+def _path_text(path) -> str:
+    return ";".join(f"{x},{y}" for x, y in path)
+
+
+def _path_cells(text: str) -> list[tuple[int, int]]:
+    return [tuple(int(v) for v in item.split(",")) for item in text.split(";")] if text else []
+
+
+def run_seed_sweep(seeds=SWEEP_SEEDS, maps: dict[str, GridMap] | None = None, **aco_options):
+    """Run :func:`agvpaper.aco.aco` for every map, paper query and seed.
+
+    Returns
+    -------
+    (runs, curves) : two DataFrames
+        ``runs``: map, query, seed, found, nodes, length, turns, best_iteration,
+        dead_share (mean over iterations), wall_time_s, path (``"x,y;x,y;..."``), error.
+        ``curves``: map, query, seed, iteration, best_length, mean_length, dead_share.
+    """
+    import pandas as pd
+
+    opts = dict(ACO_OPTIONS)
+    opts.update(aco_options)
+    maps = comparison_maps() if maps is None else maps
+    runs, curves = [], []
+    for mname, grid in maps.items():
+        for qname, (s, t) in queries().items():
+            for seed in seeds:
+                row = dict(map=mname, query=qname, seed=int(seed), found=False, nodes=math.nan, length=math.nan,
+                           turns=math.nan, best_iteration=math.nan, dead_share=math.nan, wall_time_s=math.nan,
+                           path="", error="")
+                try:
+                    r = aco(grid, s, t, seed=int(seed), **opts)
+                except AgvPaperError as exc:
+                    row["error"] = f"{type(exc).__name__}: {exc}"
+                    runs.append(row)
+                    continue
+                row.update(found=True, nodes=r.metrics.nodes, length=r.length, turns=r.metrics.turns,
+                           best_iteration=r.best_iteration, dead_share=float(r.dead_share_per_iter.mean()),
+                           wall_time_s=r.wall_time_s, path=_path_text(r.path))
+                runs.append(row)
+                for i in range(len(r.best_length_per_iter)):
+                    curves.append(dict(map=mname, query=qname, seed=int(seed), iteration=i + 1,
+                                       best_length=r.best_length_per_iter[i], mean_length=r.mean_length_per_iter[i],
+                                       dead_share=r.dead_share_per_iter[i]))
+    return pd.DataFrame(runs), pd.DataFrame(curves)
+
+
+def rerun_seed_sweep() -> list[Path]:
+    """Recompute the cached sweep (``reproduce --rerun``); about a minute on 2 cores."""
+    runs, curves = run_seed_sweep()
+    return [save_table(runs, SWEEP_CSV), save_table(curves, CURVES_CSV)]
+
+
+def _cached(name):
+    import pandas as pd
+
+    path = results_dir() / f"{name}.csv"
+    if not path.exists():
+        rerun_seed_sweep()
+    return pd.read_csv(path, keep_default_na=True, dtype={"path": str, "error": str})
+
+
+def load_seed_sweep():
+    """The cached runs (computed first if the file is missing)."""
+    df = _cached(SWEEP_CSV)
+    df["path"] = df["path"].fillna("")
+    df["error"] = df["error"].fillna("")
+    return df
+
+
+def load_seed_curves():
+    """The cached per-iteration curves (computed first if the file is missing)."""
+    return _cached(CURVES_CSV)
+
+
+def sweep_summary(runs=None):
+    """Mean, standard deviation (ddof = 1), min and max of length and turns per map and query."""
+    import pandas as pd
+
+    runs = load_seed_sweep() if runs is None else runs
+    rows = []
+    for (m, q), grp in runs.groupby(["map", "query"], sort=False):
+        ok = grp[grp.found]
+        row = dict(map=m, query=q, seeds=len(grp), found=len(ok))
+        for col in ("length", "turns", "nodes"):
+            v = ok[col].astype(float)
+            row.update({f"{col}_mean": v.mean(), f"{col}_std": v.std(ddof=1), f"{col}_min": v.min(), f"{col}_max": v.max()})
+        row["dead_share_mean"] = ok.dead_share.mean()
+        row["wall_time_s_median"] = ok.wall_time_s.median()
+        rows.append(row)
+    # 9 decimals: the mean of equal values must not show a std of 1e-15
+    return pd.DataFrame(rows).round(9)
+
+
+def planner_rows(maps: dict[str, GridMap] | None = None):
+    """A* and improved A* (:data:`IMPROVED_OPTIONS`) on every map and query: one row each,
+    with the paths (cells for A*, key points for the improved A*)."""
+    import pandas as pd
+
+    from ..keypoints import improved_astar
+
+    maps = comparison_maps() if maps is None else maps
+    astar_opts = {k: v for k, v in IMPROVED_OPTIONS.items() if k not in ("line_of_sight", "mode")}
+    rows = []
+    for m, grid in maps.items():
+        for q, (s, t) in queries().items():
+            try:
+                a = astar(grid, s, t, **astar_opts)
+                imp = improved_astar(grid, s, t, **IMPROVED_OPTIONS)
+            except AgvPaperError:
+                continue
+            am, km = path_metrics(a.path), imp.metrics
+            rows.append(dict(map=m, query=q, algorithm="astar", nodes=am.nodes, length=am.length, turns=am.turns,
+                             path=_path_text(a.path)))
+            rows.append(dict(map=m, query=q, algorithm="improved", nodes=km.nodes, length=km.length, turns=km.turns,
+                             path=_path_text(imp.key_points)))
+    return pd.DataFrame(rows)
+
+
+def _paper(table, q, alg, metric):
+    try:
+        return reported_value(table, q, alg, metric)
+    except KeyError:
+        return math.nan
+
+
+def _paper_kind(q, alg):
+    from ..reported import reported
+
+    df = reported()
+    kinds = df[(df.table == "table3") & (df["query"] == q) & (df.algorithm == alg)].kind.unique()
+    return "/".join(sorted(kinds)) if len(kinds) else ""
+
+
+def table3_frame(runs=None, planners=None):
+    """Table 3 side by side: the paper's nodes, length and turns (``paper_*``; the ant colony's
+    are ``derived`` from the text, not printed; the improved A* row of q2, lost from the printed
+    Table 3, is taken from Table 2) beside ours. For the ant colony ``nodes``,
+    ``length`` and ``turns`` are means over the seeds, with std, min and max beside them."""
+    import pandas as pd
+
+    summ = sweep_summary(runs)
+    planners = planner_rows() if planners is None else planners
+    rows = []
+    for m in summ["map"].unique():
+        for q in summ[summ["map"] == m]["query"]:
+            for alg in ("astar", "improved", "aco"):
+                table, kind = "table3", _paper_kind(q, alg)
+                if not kind:  # Table 3 lost the improved row of q2; Table 2 prints it
+                    table, kind = "table2", "printed (Table 2)"
+                row = dict(map=m, query=q, algorithm=alg, paper_kind=kind,
+                           paper_nodes=_paper(table, q, alg, "nodes"), paper_length=_paper(table, q, alg, "length"),
+                           paper_turns=_paper(table, q, alg, "turns"))
+                if alg == "aco":
+                    s = summ[(summ["map"] == m) & (summ["query"] == q)].iloc[0]
+                    row.update(seeds=int(s.seeds), found=int(s.found), nodes=s.nodes_mean, length=s.length_mean,
+                               length_std=s.length_std, length_min=s.length_min, length_max=s.length_max,
+                               turns=s.turns_mean, turns_std=s.turns_std, turns_min=s.turns_min, turns_max=s.turns_max)
+                else:
+                    p = planners[(planners["map"] == m) & (planners["query"] == q) & (planners.algorithm == alg)]
+                    if len(p):
+                        row.update(nodes=p.nodes.iloc[0], length=p.length.iloc[0], turns=p.turns.iloc[0])
+                rows.append(row)
+    cols = ["map", "query", "algorithm", "paper_kind", "paper_nodes", "paper_length", "paper_turns", "nodes", "length",
+            "length_std", "length_min", "length_max", "turns", "turns_std", "turns_min", "turns_max", "seeds", "found"]
+    return pd.DataFrame(rows).reindex(columns=cols)
+
+
+def table3_display(t3=None):
+    """:func:`table3_frame` compacted for reading: one text cell per metric, the paper's value
+    first (``*`` = derived from the text, not printed), then ours; the ant colony's as
+    ``mean ± std [min, max]`` over the seeds."""
+    import pandas as pd
+
+    t3 = table3_frame() if t3 is None else t3
+
+    def num(v, fmt):
+        return "-" if pd.isna(v) else format(v, fmt)
+
+    rows = []
+    for r in t3.itertuples(index=False):
+        star = "*" if "derived" in r.paper_kind else ""
+        row = {"map": r.map, "query": r.query, "algorithm": r.algorithm}
+        for metric, fmt in (("nodes", ".0f"), ("length", ".3f"), ("turns", ".0f")):
+            row[f"paper {metric}"] = num(getattr(r, f"paper_{metric}"), fmt) + star
+            v = getattr(r, metric)
+            if r.algorithm == "aco" and metric != "nodes":
+                mfmt = ".3f" if metric == "length" else ".2f"
+                row[f"ours {metric}"] = (f"{v:{mfmt}} ± {getattr(r, metric + '_std'):{mfmt}} "
+                                         f"[{num(getattr(r, metric + '_min'), fmt)}, {num(getattr(r, metric + '_max'), fmt)}]")
+            else:
+                row[f"ours {metric}"] = num(v, ".1f" if r.algorithm == "aco" else fmt)
+        rows.append(row)
+    return pd.DataFrame(rows)
+
+
+#: The Sec. 4.3 claims: (query, metric) -> (reported.csv metric of the difference, of the
+#: percentage, sign of "improved minus ant colony")
+_CLAIMS = {
+    ("q1", "length"): ("length_increase", "length_increase_pct", +1),
+    ("q1", "turns"): ("turn_reduction", "turn_reduction_pct", -1),
+    ("q2", "length"): ("length_reduction", "length_reduction_pct", -1),
+    ("q2", "turns"): ("turn_reduction", "turn_reduction_pct", -1),
+}
+
+
+def claims_frame(runs=None, planners=None):
+    """The Sec. 4.3 claims recomputed: improved minus ant colony, absolute and in % of the ant
+    colony's value (the paper's base: 1.897 / 23.550 = 8 %, 4 / 10 = 40 %).
+
+    Columns: map, query, metric, paper_change, paper_pct (signed: negative = the improved A*
+    is shorter / turns less), improved (ours), aco_mean, change_vs_mean, pct_vs_mean,
+    pct_min, pct_max (over the seeds: the spread of the claim), and the share of seeds for
+    which the claim's direction holds (``same_sign_share``).
+    """
+    import pandas as pd
+
+    runs = load_seed_sweep() if runs is None else runs
+    planners = planner_rows() if planners is None else planners
+    rows = []
+    for (m, q), grp in runs[runs.found].groupby(["map", "query"], sort=False):
+        imp = planners[(planners["map"] == m) & (planners["query"] == q) & (planners.algorithm == "improved")]
+        if not len(imp):
+            continue
+        for metric in ("length", "turns"):
+            dname, pname, sign = _CLAIMS[(q, metric)]
+            ours = float(imp[metric].iloc[0])
+            per_seed = grp[metric].astype(float).to_numpy()
+            pct = 100 * (ours - per_seed) / per_seed
+            mean = per_seed.mean()
+            rows.append(dict(map=m, query=q, metric=metric,
+                             paper_change=sign * reported_value("text43", q, "improved_vs_aco", dname),
+                             paper_pct=sign * reported_value("text43", q, "improved_vs_aco", pname),
+                             improved=ours, aco_mean=mean, change_vs_mean=ours - mean,
+                             pct_vs_mean=100 * (ours - mean) / mean, pct_min=pct.min(), pct_max=pct.max(),
+                             same_sign_share=float(np.mean(np.sign(ours - per_seed) == sign))))
+    return pd.DataFrame(rows)
+
+
+# --- figures ----------------------------------------------------------------------------------
+
+
+def fig12_aco_vs_improved(save: bool = True, runs=None, planners=None):
+    """Fig. 12 redrawn: ant colony best path (seed :data:`FIG12_SEED`) and improved A* key
+    points, one row per map, one column per query."""
+    import matplotlib.pyplot as plt
+
+    runs = load_seed_sweep() if runs is None else runs
+    planners = planner_rows() if planners is None else planners
+    maps = comparison_maps()
+    qs = queries()
+    fig, axes = plt.subplots(len(maps), len(qs), figsize=(4.4 * len(qs), 5.0 * len(maps)), squeeze=False)
+    for i, (m, grid) in enumerate(maps.items()):
+        for j, q in enumerate(qs):
+            ax = axes[i, j]
+            plot_grid(ax, grid)
+            r = runs[(runs["map"] == m) & (runs["query"] == q) & (runs.seed == FIG12_SEED)]
+            title = f"{m}, {q}"
+            if len(r) and r.found.iloc[0]:
+                cells = _path_cells(r.path.iloc[0])
+                plot_cells_path(ax, cells, color="tab:orange", marker=".", linewidth=3.2, alpha=0.75,
+                                label=f"ant colony (seed {FIG12_SEED}): {r.length.iloc[0]:.3f}, {int(r.turns.iloc[0])} turns")
+            imp = planners[(planners["map"] == m) & (planners["query"] == q) & (planners.algorithm == "improved")]
+            if len(imp):
+                keys = _path_cells(imp.path.iloc[0])
+                plot_path(ax, [cell_centre(c) for c in keys], color="tab:blue", marker="o", linewidth=1.4,
+                          label=f"improved A*: {imp.length.iloc[0]:.3f}, {int(imp.turns.iloc[0])} turns")
+            else:
+                title += " (query not plannable)"
+            ax.set_title(title, fontsize=9)
+            ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.13), fontsize=7, frameon=False)
+    fig.suptitle("Fig. 12 redrawn: ant colony (canonical program) vs improved A*", fontsize=10)
+    fig.tight_layout()
+    if save:
+        save_figure(fig, "fig12-aco-vs-improved")
+    return fig
+
+
+def fig_aco_convergence(save: bool = True, curves=None):
+    """Convergence: best and mean length per iteration for seed :data:`FIG12_SEED`, the median
+    running best over all seeds (band: min to max), and the dead-ant share (right axis)."""
+    import matplotlib.pyplot as plt
+
+    curves = load_seed_curves() if curves is None else curves
+    keys = list(dict.fromkeys(zip(curves["map"], curves["query"])))
+    maps = list(dict.fromkeys(k[0] for k in keys))
+    qs = list(dict.fromkeys(k[1] for k in keys))
+    fig, axes = plt.subplots(len(maps), len(qs), figsize=(5.0 * len(qs), 3.4 * len(maps)), squeeze=False)
+    for i, m in enumerate(maps):
+        for j, q in enumerate(qs):
+            ax = axes[i, j]
+            c = curves[(curves["map"] == m) & (curves["query"] == q)]
+            if not len(c):
+                ax.set_visible(False)
+                continue
+            wide = c.pivot(index="iteration", columns="seed", values="best_length")
+            running = np.fmin.accumulate(wide.to_numpy(), axis=0)
+            it = wide.index.to_numpy()
+            with warnings.catch_warnings():  # all-NaN rows before any ant arrived
+                warnings.simplefilter("ignore", RuntimeWarning)
+                med = np.nanmedian(running, axis=1)
+                lo, hi = np.nanmin(running, axis=1), np.nanmax(running, axis=1)
+            ax.fill_between(it, lo, hi, color="tab:green", alpha=0.15, lw=0, label=f"running best, {wide.shape[1]} seeds (min-max)")
+            ax.plot(it, med, color="tab:green", lw=1.6, label="running best, median over seeds")
+            s0 = c[c.seed == FIG12_SEED]
+            ax.plot(s0.iteration, s0.best_length, color="tab:orange", lw=1.0, label=f"best of iteration (seed {FIG12_SEED})")
+            ax.plot(s0.iteration, s0.mean_length, color="tab:red", lw=1.0, ls="--", label=f"mean of arrived ants (seed {FIG12_SEED})")
+            ax.set_xlabel("iteration")
+            ax.set_ylabel("path length")
+            ax.set_title(f"{m}, {q}", fontsize=9)
+            ax2 = ax.twinx()
+            dead = c.pivot(index="iteration", columns="seed", values="dead_share").to_numpy().mean(axis=1)
+            ax2.plot(it, 100 * dead, color="0.4", lw=1.0, ls=":", label="dead ants, mean over seeds")
+            ax2.set_ylim(0, 100)
+            ax2.set_ylabel("dead ants (%)")
+            h1, l1 = ax.get_legend_handles_labels()
+            h2, l2 = ax2.get_legend_handles_labels()
+    fig.suptitle("Ant colony convergence (K = 100 iterations, M = 50 ants)", fontsize=10)
+    fig.tight_layout(rect=(0, 0.07, 1, 1))
+    fig.legend(h1 + h2, l1 + l2, loc="lower center", ncol=3, fontsize=7.5, frameon=False)
+    if save:
+        save_figure(fig, "aco-convergence")
+    return fig
+
+
+# --- registry ---------------------------------------------------------------------------------
+
+
+def _fig_build(fn, name):
+    def build():
+        import matplotlib.pyplot as plt
+
+        fig = fn(save=True)
+        plt.close(fig)
+        return figures_dir() / f"{name}.png"
+
+    return build
+
+
+def _build_sweep_summary():
+    out = save_table(sweep_summary(), "aco_seed_sweep_summary")
+    return [results_dir() / f"{SWEEP_CSV}.csv", results_dir() / f"{CURVES_CSV}.csv", out]
+
+
+def _build_table3():
+    return save_table(table3_frame(), "aco_table3")
+
+
+def _build_claims():
+    return save_table(claims_frame(), "aco_text43_claims")
+
+
+ARTEFACTS = [
+    Artefact("aco_seed_sweep", "table",
+             f"Sec. 4.3: ant colony seed sweep ({len(SWEEP_SEEDS)} seeds per map and query) and its summary",
+             _build_sweep_summary, rerun=rerun_seed_sweep),
+    Artefact("aco_table3", "table", "Table 3: A*, improved A* and ant colony, paper vs ours (over seeds)", _build_table3),
+    Artefact("aco_text43_claims", "table", "Sec. 4.3 text: +8 %/-70 % and -4 %/-40 % recomputed", _build_claims),
+    Artefact("fig12-aco-vs-improved", "figure", "Fig. 12: ant colony vs improved A* paths",
+             _fig_build(fig12_aco_vs_improved, "fig12-aco-vs-improved")),
+    Artefact("aco-convergence", "figure", "Ant colony convergence and dead-ant share",
+             _fig_build(fig_aco_convergence, "aco-convergence")),
+]

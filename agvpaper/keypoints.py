@@ -1,0 +1,371 @@
+"""Key-point selection: the improved A* of the paper's Sec. 3.1-3.2 and Fig. 7.
+
+The A* path is a list of cells. Key-point selection deletes points from it, leaving a
+polyline between cell centres that the AGV drives straight from key point to key point.
+
+The Fig. 7 loop (``mode="paper"``), with 1-based labels ``P1 .. Pn`` of the current list:
+
+1. ``i = 1``.
+2. If ``P(i+1)`` is the end node, stop.
+3. If ``P(i), P(i+1), P(i+2)`` are collinear, delete ``P(i+1)`` (the later labels drop by
+   one) and go to 2 (Sec. 3.1).
+4. If the segment ``P(i) -> P(i+2)`` meets no obstacle, delete ``P(i+1)`` and go to 2
+   (Sec. 3.2).
+5. ``i = i + 1``; go to 2.
+
+Collinearity is the exact integer cross product of the cells (the same as that of their
+centres), not the slope comparison of Eqs. 4-5; the obstacle test is
+:func:`agvpaper.geometry.line_of_sight` in the chosen mode.
+
+The loop never steps back: after ``P(i+1)`` is deleted at step 4, ``P(i-1), P(i), P(i+1)``
+can have become collinear, and that triple is never looked at again. The result then keeps a
+point in the middle of a straight run, contrary to the paper's stated result ("only the
+path that contains the starting node, the end node and the key inflection is left").
+``mode="complete"`` (the default) runs the paper's loop unchanged and then a *final pass*
+that deletes every point collinear with its two neighbours (a stack pass, so it also catches
+triples that become collinear through its own deletions). We chose a final pass over a step
+back because it keeps every inflection the paper's loop chose: it deletes only points that
+lie on a straight line through their neighbours, so the polyline, its length and its turns
+are exactly those of ``mode="paper"`` and only the node count differs. A step back would
+also re-run the obstacle test from ``P(i-1)`` and could take other shortcuts, drifting from
+the paper's algorithm.
+
+Defaults
+--------
+The library default is ``line_of_sight="safe"``, ``mode="complete"``: what an AGV engineer
+wants (a segment that grazes an obstacle corner, or slips between two diagonally touching
+obstacles, is refused; no superfluous collinear nodes). The reproduction of the paper's
+tables uses ``line_of_sight="paper"`` (the test as written); whether this changes the
+paper's two queries is recorded in notebook 02.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numba import njit
+
+from .astar import PlanResult, astar
+from .errors import InvalidQueryError
+from .geometry import _segment_blocked, check_line_of_sight_mode
+from .grid import Cell, GridMap, as_cell
+from .metrics import PathMetrics, path_metrics
+
+__all__ = [
+    "select_key_points",
+    "key_point_trace",
+    "improved_astar",
+    "ImprovedResult",
+    "KeyPointStep",
+    "KEY_POINT_MODES",
+]
+
+#: The ``mode`` values of :func:`select_key_points`.
+KEY_POINT_MODES = ("complete", "paper")
+_ACTIONS = ("collinear", "clear", "blocked")
+
+
+@njit(cache=True)
+def _fig7_loop(blocked, xs, ys, los):
+    """The Fig. 7 loop on a path of n >= 3 cells, as a linked list of original indices.
+
+    Returns ``(keep, t_i, t_a, t_b, t_c, t_act, n_steps)``: ``keep[k]`` says whether the
+    original point k survives; step s looked at original points ``t_a[s], t_b[s], t_c[s]``
+    (= P(i), P(i+1), P(i+2) with ``i = t_i[s]``) and took action ``t_act[s]``
+    (0 collinear, 1 clear, 2 blocked).
+    """
+    n = xs.shape[0]
+    nxt = np.empty(n, np.int64)
+    for k in range(n):
+        nxt[k] = k + 1
+    cap = 2 * n
+    t_i = np.empty(cap, np.int64)
+    t_a = np.empty(cap, np.int64)
+    t_b = np.empty(cap, np.int64)
+    t_c = np.empty(cap, np.int64)
+    t_act = np.empty(cap, np.int64)
+    s = 0
+    cur = 0
+    i = 1
+    while nxt[cur] != n - 1:
+        a = cur
+        b = nxt[a]
+        c = nxt[b]
+        cross = (xs[b] - xs[a]) * (ys[c] - ys[a]) - (ys[b] - ys[a]) * (xs[c] - xs[a])
+        if cross == 0:
+            act = 0
+            nxt[a] = c
+        elif not _segment_blocked(blocked, xs[a], ys[a], xs[c], ys[c], los):
+            act = 1
+            nxt[a] = c
+        else:
+            act = 2
+            cur = b
+        t_i[s] = i
+        t_a[s] = a
+        t_b[s] = b
+        t_c[s] = c
+        t_act[s] = act
+        if act == 2:
+            i += 1
+        s += 1
+    keep = np.zeros(n, np.bool_)
+    k = 0
+    while k != n - 1:
+        keep[k] = True
+        k = nxt[k]
+    keep[n - 1] = True
+    return keep, t_i, t_a, t_b, t_c, t_act, s
+
+
+@dataclass(frozen=True)
+class KeyPointStep:
+    """One step of the key-point loop, for tracing it point by point.
+
+    Attributes
+    ----------
+    step : int
+        1-based step number.
+    stage : str
+        ``"fig7"`` for the paper's loop, ``"final-pass"`` for the collinear pass of
+        ``mode="complete"``.
+    i : int
+        The label ``i`` of Fig. 7 (1-based) when the step was taken: the triple examined is
+        ``P(i), P(i+1), P(i+2)`` of the current list. In the final pass, the label of the
+        first point of the triple.
+    p_i, p_i1, p_i2 : (x, y)
+        The three cells examined.
+    action : str
+        ``"collinear"`` (``P(i+1)`` deleted, Sec. 3.1), ``"clear"`` (``P(i) -> P(i+2)`` meets no
+        obstacle, ``P(i+1)`` deleted, Sec. 3.2), ``"blocked"`` (``P(i+1)`` kept, ``i`` advances)
+        or, in the final pass, ``"collinear"`` (the middle point deleted).
+    points : tuple of (x, y)
+        The current list *before* the step.
+    """
+
+    step: int
+    stage: str
+    i: int
+    p_i: Cell
+    p_i1: Cell
+    p_i2: Cell
+    action: str
+    points: tuple[Cell, ...]
+
+
+@dataclass(frozen=True)
+class ImprovedResult:
+    """What :func:`improved_astar` returns.
+
+    Attributes
+    ----------
+    astar_path : list of (x, y)
+        The A* path (cells).
+    key_points : list of (x, y)
+        The key points (cells); the AGV drives straight between their centres.
+    astar_metrics, metrics : PathMetrics
+        Nodes, length and turns of the A* path and of the key-point path (computed on cells:
+        the same values as on the centres).
+    astar : PlanResult
+        The full A* result (expanded nodes, ...).
+    line_of_sight, mode : str
+        The options used.
+    """
+
+    astar_path: list[Cell]
+    key_points: list[Cell]
+    astar_metrics: PathMetrics
+    metrics: PathMetrics
+    astar: PlanResult
+    line_of_sight: str
+    mode: str
+
+    @property
+    def key_point_centres(self) -> list[tuple[float, float]]:
+        """The key points as centres ``(x + 0.5, y + 0.5)`` in paper units."""
+        return [(x + 0.5, y + 0.5) for x, y in self.key_points]
+
+
+def _check_mode(mode) -> str:
+    if not isinstance(mode, str) or mode not in KEY_POINT_MODES:
+        raise InvalidQueryError(f"unknown mode {mode!r}; choose one of {', '.join(repr(m) for m in KEY_POINT_MODES)}")
+    return mode
+
+
+def _check_path(grid: GridMap, path) -> list[Cell]:
+    if not isinstance(grid, GridMap):
+        raise InvalidQueryError(f"grid must be a GridMap, got {type(grid).__name__}")
+    if isinstance(path, (str, bytes)) or isinstance(path, dict):
+        raise InvalidQueryError(f"path must be a sequence of (x, y) cells, got {type(path).__name__}")
+    try:
+        items = list(path)
+    except TypeError:
+        raise InvalidQueryError(f"path must be a sequence of (x, y) cells, got {type(path).__name__}") from None
+    if not items:
+        raise InvalidQueryError("path is empty: it needs at least the start cell")
+    cells = []
+    for k, item in enumerate(items):
+        c = as_cell(item, f"path[{k}]")
+        if not grid.in_bounds(c):
+            raise InvalidQueryError(
+                f"path[{k}] {c} is off the map: x must be in 0..{grid.width - 1} and y in 0..{grid.height - 1}"
+            )
+        if grid.blocked[c[1], c[0]]:
+            raise InvalidQueryError(f"path[{k}] {c} is on an obstacle")
+        cells.append(c)
+    return cells
+
+
+def _collinear_cells(a: Cell, b: Cell, c: Cell) -> bool:
+    return (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]) == 0
+
+
+def _run(grid: GridMap, path, line_of_sight: str, mode: str, want_trace: bool):
+    los = check_line_of_sight_mode(line_of_sight)
+    _check_mode(mode)
+    cells = _check_path(grid, path)
+    steps: list[KeyPointStep] = []
+    if len(cells) <= 2:
+        return cells, steps
+    xs = np.fromiter((c[0] for c in cells), np.int64, len(cells))
+    ys = np.fromiter((c[1] for c in cells), np.int64, len(cells))
+    keep, t_i, t_a, t_b, t_c, t_act, n_steps = _fig7_loop(grid.blocked, xs, ys, los)
+    if want_trace:
+        current = list(range(len(cells)))
+        for s in range(n_steps):
+            act = _ACTIONS[int(t_act[s])]
+            steps.append(
+                KeyPointStep(s + 1, "fig7", int(t_i[s]), cells[int(t_a[s])], cells[int(t_b[s])], cells[int(t_c[s])],
+                             act, tuple(cells[k] for k in current))
+            )
+            if act != "blocked":
+                current.remove(int(t_b[s]))
+    points = [c for c, k in zip(cells, keep) if k]
+    if mode == "complete":
+        out: list[Cell] = []
+        for p in points:
+            while len(out) >= 2 and _collinear_cells(out[-2], out[-1], p):
+                if want_trace:
+                    before = tuple(out) + tuple(points[points.index(p):])
+                    steps.append(KeyPointStep(len(steps) + 1, "final-pass", len(out) - 1, out[-2], out[-1], p,
+                                              "collinear", before))
+                out.pop()
+            out.append(p)
+        points = out
+    return points, steps
+
+
+def select_key_points(grid: GridMap, path, *, line_of_sight: str = "safe", mode: str = "complete") -> list[Cell]:
+    """The key points of a path: the Fig. 7 loop (Sec. 3.1-3.2) on its cells.
+
+    Parameters
+    ----------
+    grid : GridMap
+        The occupancy grid.
+    path : sequence of (x, y)
+        Free, in-bounds cells from start to end (usually an A* path). Consecutive cells need
+        not be adjacent.
+    line_of_sight : {"safe", "paper"}
+        The obstacle test of step 4 (:func:`agvpaper.geometry.line_of_sight`). ``"safe"``
+        (default) refuses a segment that touches an obstacle's closed square, corners
+        included; ``"paper"`` refuses only a segment that strictly crosses an obstacle's
+        diagonal (Eqs. 12-15). The paper's tables are reproduced with ``"paper"``.
+    mode : {"complete", "paper"}
+        ``"paper"``: the Fig. 7 loop exactly (it can leave three consecutive collinear key
+        points). ``"complete"`` (default): the same loop followed by a final pass deleting
+        every point collinear with its neighbours, so only the start, the end and the
+        inflections remain; the polyline is the same as with ``"paper"``.
+
+    Returns
+    -------
+    list of (x, y)
+        The key points (cells), starting and ending with the path's ends. A path of one or two
+        cells is returned unchanged.
+
+    Raises
+    ------
+    InvalidQueryError
+        If ``grid`` is not a GridMap, ``path`` is empty or holds something that is not a free
+        in-bounds integer cell, or an option is unknown.
+
+    Examples
+    --------
+    >>> from agvpaper import GridMap, astar
+    >>> g = GridMap([[0, 0, 0, 0],
+    ...              [0, 0, 1, 0],
+    ...              [0, 0, 0, 0]])
+    >>> path = astar(g, (0, 0), (3, 2)).path
+    >>> path
+    [(0, 0), (1, 1), (1, 2), (2, 2), (3, 2)]
+    >>> select_key_points(g, path)       # (0.5, 0.5) -> (2.5, 2.5) would graze corner (2, 2)
+    [(0, 0), (1, 2), (3, 2)]
+    >>> select_key_points(g, path, line_of_sight="paper")    # the paper's test lets it pass
+    [(0, 0), (2, 2), (3, 2)]
+    """
+    points, _ = _run(grid, path, line_of_sight, mode, False)
+    return points
+
+
+def key_point_trace(grid: GridMap, path, *, line_of_sight: str = "safe", mode: str = "complete") -> list[KeyPointStep]:
+    """Every step of :func:`select_key_points`, in order (same arguments).
+
+    Returns a list of :class:`KeyPointStep`; ``pandas.DataFrame(steps)`` makes a table. The
+    Fig. 7 steps come first (``stage="fig7"``), then, with ``mode="complete"``, the deletions
+    of the final pass (``stage="final-pass"``).
+
+    Examples
+    --------
+    >>> from agvpaper import GridMap
+    >>> g = GridMap.empty(4, 1)
+    >>> [(s.i, s.p_i1, s.action) for s in key_point_trace(g, [(0, 0), (1, 0), (2, 0), (3, 0)])]
+    [(1, (1, 0), 'collinear'), (1, (2, 0), 'collinear')]
+    """
+    _, steps = _run(grid, path, line_of_sight, mode, True)
+    return steps
+
+
+def improved_astar(grid: GridMap, start, goal, *, line_of_sight: str = "safe", mode: str = "complete",
+                   **astar_options) -> ImprovedResult:
+    """The paper's improved A*: :func:`agvpaper.astar` and then :func:`select_key_points`.
+
+    Parameters
+    ----------
+    grid : GridMap
+    start, goal : (x, y)
+        Free cells.
+    line_of_sight, mode : str
+        Passed to :func:`select_key_points` (defaults ``"safe"``, ``"complete"``; the
+        reproduction of the paper's tables uses ``line_of_sight="paper"``).
+    **astar_options
+        ``connectivity``, ``corner_cutting``, ``heuristic``, ``tie_break``, ``trace`` of
+        :func:`agvpaper.astar`.
+
+    Returns
+    -------
+    ImprovedResult
+
+    Raises
+    ------
+    InvalidQueryError
+        Bad cells or options (checked before the search).
+    NoPathError
+        If the goal cannot be reached.
+
+    Examples
+    --------
+    >>> from agvpaper import GridMap
+    >>> g = GridMap([[0, 0, 0, 0],
+    ...              [0, 0, 1, 0],
+    ...              [0, 0, 0, 0]])
+    >>> r = improved_astar(g, (0, 0), (3, 2))
+    >>> r.key_points, r.metrics.turns, r.astar_metrics.turns
+    ([(0, 0), (1, 2), (3, 2)], 1, 2)
+    >>> r.key_point_centres
+    [(0.5, 0.5), (1.5, 2.5), (3.5, 2.5)]
+    """
+    check_line_of_sight_mode(line_of_sight)
+    _check_mode(mode)
+    res = astar(grid, start, goal, **astar_options)
+    keys = select_key_points(grid, res.path, line_of_sight=line_of_sight, mode=mode)
+    return ImprovedResult(list(res.path), keys, path_metrics(res.path), path_metrics(keys), res, line_of_sight, mode)

@@ -1,0 +1,245 @@
+"""Tests of agvpaper.keypoints: the Fig. 7 loop, its complete mode, and improved_astar."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import assume, given
+from hypothesis import strategies as st
+
+from agvpaper import GridMap, InvalidQueryError, NoPathError, astar, path_metrics
+from agvpaper.geometry import line_of_sight
+from agvpaper.keypoints import ImprovedResult, improved_astar, key_point_trace, select_key_points
+
+# Grazing map (rows y = 0, 1, 2; obstacle (2, 1), square [2, 3] x [1, 2]):
+#   y=2  . . . .
+#   y=1  . . # .
+#   y=0  . . . .
+GRAZE = GridMap([[0, 0, 0, 0], [0, 0, 1, 0], [0, 0, 0, 0]])
+GRAZE_PATH = [(0, 0), (1, 1), (1, 2), (2, 2), (3, 2)]
+
+# Collinear-leftover map (3 x 5; obstacles (0, 2) and (2, 2)):
+#   y=4  . . .
+#   y=3  . . .
+#   y=2  # . #
+#   y=1  . . .
+#   y=0  . . .
+LEFTOVER = GridMap([[0, 0, 0], [0, 0, 0], [1, 0, 1], [0, 0, 0], [0, 0, 0]])
+LEFTOVER_PATH = [(0, 0), (1, 1), (1, 2), (1, 3), (2, 4)]
+
+# Shared-corner map (4 x 4; obstacles (1, 1) and (2, 2) touch only at the point (2, 2)):
+SHARED = GridMap.from_rectangles(4, 4, [(1, 1, 1, 1), (2, 2, 1, 1)])
+
+
+def test_straight_corridor_keeps_only_the_ends():
+    g = GridMap.empty(4, 1)
+    path = [(0, 0), (1, 0), (2, 0), (3, 0)]
+    assert select_key_points(g, path) == [(0, 0), (3, 0)]
+    steps = key_point_trace(g, path, mode="paper")
+    assert [(s.i, s.p_i, s.p_i1, s.p_i2, s.action) for s in steps] == [
+        (1, (0, 0), (1, 0), (2, 0), "collinear"),
+        (1, (0, 0), (2, 0), (3, 0), "collinear"),
+    ]
+    assert steps[1].points == ((0, 0), (2, 0), (3, 0))
+
+
+def test_short_paths_are_returned_unchanged():
+    g = GridMap.empty(3, 3)
+    assert select_key_points(g, [(1, 1)]) == [(1, 1)]
+    assert select_key_points(g, [(0, 0), (2, 2)]) == [(0, 0), (2, 2)]
+    assert key_point_trace(g, [(0, 0), (2, 2)]) == []
+
+
+def test_grazing_corner_paper_vs_safe_hand_trace():
+    # Hand trace, safe: (0,0),(1,1),(1,2): (0.5,0.5)->(1.5,2.5) stays in x <= 1.5 < 2: clear,
+    # delete (1,1). (0,0),(1,2),(2,2): (0.5,0.5)->(2.5,2.5) touches the corner (2,2) of the
+    # obstacle: blocked, i = 2. (1,2),(2,2),(3,2) collinear: delete (2,2). P(3) is the end.
+    # Paper: the corner touch passes, so (1,2) is deleted; then (0.5,0.5)->(3.5,2.5) has
+    # y(2) = 1.5, inside the obstacle's square: blocked, i = 2, and P(3) is the end.
+    steps = key_point_trace(GRAZE, GRAZE_PATH, line_of_sight="safe", mode="paper")
+    assert [(s.i, s.p_i1, s.action) for s in steps] == [(1, (1, 1), "clear"), (1, (1, 2), "blocked"), (2, (2, 2), "collinear")]
+    assert select_key_points(GRAZE, GRAZE_PATH, line_of_sight="safe") == [(0, 0), (1, 2), (3, 2)]
+    steps = key_point_trace(GRAZE, GRAZE_PATH, line_of_sight="paper", mode="paper")
+    assert [(s.i, s.p_i1, s.action) for s in steps] == [(1, (1, 1), "clear"), (1, (1, 2), "clear"), (1, (2, 2), "blocked")]
+    assert select_key_points(GRAZE, GRAZE_PATH, line_of_sight="paper") == [(0, 0), (2, 2), (3, 2)]
+    # and it is the path A* returns on this map with the default options
+    assert astar(GRAZE, (0, 0), (3, 2)).path == GRAZE_PATH
+
+
+def test_the_paper_loop_can_leave_three_collinear_points():
+    # safe: (0,0)->(1,2) clear (delete (1,1)); (0,0)->(1,3) = (0.5,0.5)->(1.5,3.5) touches the
+    # corner (1,2) of obstacle (0,2): blocked, i = 2; (1,2)->(2,4) clear: delete (1,3). End.
+    # (0,0), (1,2), (2,4) are collinear (both steps are (+1, +2)) and the loop never looks back.
+    assert select_key_points(LEFTOVER, LEFTOVER_PATH, line_of_sight="safe", mode="paper") == [(0, 0), (1, 2), (2, 4)]
+    assert select_key_points(LEFTOVER, LEFTOVER_PATH, line_of_sight="safe", mode="complete") == [(0, 0), (2, 4)]
+    steps = key_point_trace(LEFTOVER, LEFTOVER_PATH, line_of_sight="safe", mode="complete")
+    assert [(s.stage, s.action) for s in steps] == [
+        ("fig7", "clear"), ("fig7", "blocked"), ("fig7", "clear"), ("final-pass", "collinear"),
+    ]
+    assert (steps[-1].p_i, steps[-1].p_i1, steps[-1].p_i2) == ((0, 0), (1, 2), (2, 4))
+    assert steps[-1].points == ((0, 0), (1, 2), (2, 4))
+    # with the paper's test the corner touch passes and (1,2) goes in the loop itself
+    assert select_key_points(LEFTOVER, LEFTOVER_PATH, line_of_sight="paper", mode="paper") == [(0, 0), (2, 4)]
+
+
+def test_shared_corner_of_two_diagonal_obstacles():
+    # (3.5, 0.5) -> (0.5, 3.5) is the line x + y = 4, which meets both obstacle squares only at
+    # their common corner (2, 2): the paper's strict test lets it through, the safe one does not.
+    path = [(3, 0), (3, 3), (0, 3)]
+    assert select_key_points(SHARED, path, line_of_sight="paper") == [(3, 0), (0, 3)]
+    assert select_key_points(SHARED, path, line_of_sight="safe") == path
+
+
+def test_blocked_triple_keeps_the_middle_point():
+    g = GridMap.from_rectangles(3, 3, [(1, 1, 1, 1)])
+    path = [(0, 1), (1, 2), (2, 1)]  # (0.5,1.5)->(2.5,1.5) runs through the obstacle's centre
+    assert select_key_points(g, path, line_of_sight="paper") == path
+    assert select_key_points(g, path, line_of_sight="safe") == path
+
+
+def test_defaults_are_safe_and_complete():
+    assert select_key_points(GRAZE, GRAZE_PATH) == select_key_points(GRAZE, GRAZE_PATH, line_of_sight="safe", mode="complete")
+    r = improved_astar(GRAZE, (0, 0), (3, 2))
+    assert (r.line_of_sight, r.mode) == ("safe", "complete")
+
+
+def test_improved_astar_result():
+    r = improved_astar(GRAZE, (0, 0), (3, 2), line_of_sight="paper")
+    assert isinstance(r, ImprovedResult)
+    assert r.astar_path == GRAZE_PATH == r.astar.path
+    assert r.key_points == [(0, 0), (2, 2), (3, 2)]
+    assert r.astar_metrics == path_metrics(GRAZE_PATH)
+    # key-point length: sqrt(2^2 + 2^2) + 1 = 2 sqrt(2) + 1, turns: 1 (at (2, 2))
+    assert r.metrics.nodes == 3 and r.metrics.turns == 1
+    assert math.isclose(r.metrics.length, 2 * math.sqrt(2) + 1)
+    assert r.key_point_centres == [(0.5, 0.5), (2.5, 2.5), (3.5, 2.5)]
+    # astar options are passed through
+    r4 = improved_astar(GRAZE, (0, 0), (3, 2), connectivity=4)
+    assert all(abs(a[0] - b[0]) + abs(a[1] - b[1]) == 1 for a, b in zip(r4.astar_path, r4.astar_path[1:]))
+
+
+@pytest.mark.parametrize(
+    "path, match",
+    [
+        ([], "empty"),
+        ([(0, 0), (4, 0)], "off the map"),
+        ([(0, 0), (2, 1)], "on an obstacle"),
+        ([(0, 0), (0.5, 1)], "not an integer"),
+        ([(0, 0), (1,)], "expected 2 coordinates"),
+        ("abc", "sequence"),
+        (5, "sequence"),
+    ],
+)
+def test_bad_paths(path, match):
+    with pytest.raises(InvalidQueryError, match=match):
+        select_key_points(GRAZE, path)
+
+
+def test_bad_options_and_grid():
+    with pytest.raises(InvalidQueryError, match="line_of_sight"):
+        select_key_points(GRAZE, GRAZE_PATH, line_of_sight="strict")
+    with pytest.raises(InvalidQueryError, match="mode"):
+        select_key_points(GRAZE, GRAZE_PATH, mode="fast")
+    with pytest.raises(InvalidQueryError, match="GridMap"):
+        select_key_points(np.zeros((3, 4)), GRAZE_PATH)
+    with pytest.raises(InvalidQueryError, match="mode"):
+        improved_astar(GRAZE, (0, 0), (3, 2), mode=None)
+    with pytest.raises(InvalidQueryError, match="on an obstacle"):
+        improved_astar(GRAZE, (0, 0), (2, 1))
+    with pytest.raises(NoPathError):
+        improved_astar(GridMap([[0, 1, 0]]), (0, 0), (2, 0))
+
+
+# ----------------------------------------------------------------------------------------------
+# properties on random grids
+# ----------------------------------------------------------------------------------------------
+@st.composite
+def queries(draw):
+    w = draw(st.integers(2, 10))
+    h = draw(st.integers(2, 10))
+    density = draw(st.sampled_from([0.1, 0.25, 0.4]))
+    rng = np.random.default_rng(draw(st.integers(0, 2**32 - 1)))
+    g = GridMap(rng.random((h, w)) < density)
+    free = g.free_cells()
+    assume(len(free) >= 2)
+    i = draw(st.integers(0, len(free) - 1))
+    j = draw(st.integers(0, len(free) - 1))
+    assume(i != j)
+    cc = draw(st.booleans())
+    conn = draw(st.sampled_from([8, 8, 4]))
+    try:
+        path = astar(g, free[i], free[j], corner_cutting=cc, connectivity=conn).path
+    except NoPathError:
+        assume(False)
+    return g, path, cc
+
+
+def _cross(a, b, c):
+    return (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])
+
+
+def _supercover_free_by_sampling(g, a, c):
+    """Independent check: sample the segment at t = k / M (exact integers, doubled coordinates,
+    M = 2 |dX| |dY| so that every grid-line crossing and corner is a sample) and require every
+    cell whose closed square contains a sample to be free."""
+    X0, Y0, X1, Y1 = 2 * a[0] + 1, 2 * a[1] + 1, 2 * c[0] + 1, 2 * c[1] + 1
+    dX, dY = X1 - X0, Y1 - Y0
+    M = 2 * max(abs(dX), 1) * max(abs(dY), 1)
+    for k in range(M + 1):
+        px, py = M * X0 + k * dX, M * Y0 + k * dY
+        xs = {px // (2 * M)} | ({px // (2 * M) - 1} if px % (2 * M) == 0 else set())
+        ys = {py // (2 * M)} | ({py // (2 * M) - 1} if py % (2 * M) == 0 else set())
+        for x in xs:
+            for y in ys:
+                if 0 <= x < g.width and 0 <= y < g.height and g.blocked[y, x]:
+                    return False
+    return True
+
+
+@given(queries(), st.sampled_from(["paper", "safe"]))
+def test_key_point_properties(q, los):
+    g, path, cc = q
+    m0 = path_metrics(path)
+    by_mode = {}
+    for mode in ("paper", "complete"):
+        keys = select_key_points(g, path, line_of_sight=los, mode=mode)
+        by_mode[mode] = keys
+        # same ends, an ordered subsequence of the A* path
+        assert keys[0] == path[0] and keys[-1] == path[-1]
+        it = iter(path)
+        assert all(k in it for k in keys)
+        pos = [path.index(k) for k in keys]
+        for (a, c), i0, i1 in zip(zip(keys, keys[1:]), pos, pos[1:]):
+            if line_of_sight(g, a, c, los):
+                continue
+            # only a safe-test failure of a straight run of A* steps (a corner-cutting diagonal
+            # of the A* path itself) may remain
+            assert los == "safe" and cc
+            assert all(_cross(a, c, p) == 0 for p in path[i0 : i1 + 1])
+        m = path_metrics(keys)
+        assert m.length <= m0.length + 1e-9
+        assert m.turns <= m0.turns
+        if mode == "complete":
+            assert all(_cross(a, b, c) != 0 for a, b, c in zip(keys, keys[1:], keys[2:]))
+        if los == "safe" and not cc:
+            assert all(_supercover_free_by_sampling(g, a, c) for a, c in zip(keys, keys[1:]))
+    # the final pass only removes points on straight runs: same polyline as the paper loop
+    mp, mc = path_metrics(by_mode["paper"]), path_metrics(by_mode["complete"])
+    assert set(by_mode["complete"]) <= set(by_mode["paper"])
+    assert mp.turns == mc.turns and math.isclose(mp.length, mc.length, rel_tol=1e-12)
+
+
+@given(queries())
+def test_trace_replays_to_the_result(q):
+    g, path, _ = q
+    for mode in ("paper", "complete"):
+        steps = key_point_trace(g, path, line_of_sight="paper", mode=mode)
+        current = list(path)
+        for s in steps:
+            assert s.points == tuple(current)
+            assert (s.p_i, s.p_i1, s.p_i2) == tuple(current[s.i - 1 : s.i + 2])
+            if s.action != "blocked":
+                current.remove(s.p_i1)
+        assert current == select_key_points(g, path, line_of_sight="paper", mode=mode)
