@@ -36,7 +36,13 @@ The library default is ``line_of_sight="safe"``, ``mode="complete"``: what an AG
 wants (a segment that grazes an obstacle corner, or slips between two diagonally touching
 obstacles, is refused; no superfluous collinear nodes). The reproduction of the paper's
 tables uses ``line_of_sight="paper"`` (the test as written); whether this changes the
-paper's two queries is recorded in notebook 02.
+paper's two queries is recorded in notebook 02 (on the canonical map it does without corner
+cutting, and does not with ``corner_cutting=True``).
+
+The loop tests only the segments it creates; an A* step it keeps is kept as it is. With
+``corner_cutting=True`` A* itself may step diagonally past an obstacle corner, so a key-point
+segment made of such steps can fail the ``"safe"`` test; use ``corner_cutting=False`` (the
+:func:`agvpaper.astar` default) with ``"safe"``.
 """
 
 from __future__ import annotations
@@ -244,10 +250,10 @@ def _run(grid: GridMap, path, line_of_sight: str, mode: str, want_trace: bool):
     points = [c for c, k in zip(cells, keep) if k]
     if mode == "complete":
         out: list[Cell] = []
-        for p in points:
+        for k, p in enumerate(points):
             while len(out) >= 2 and _collinear_cells(out[-2], out[-1], p):
                 if want_trace:
-                    before = tuple(out) + tuple(points[points.index(p):])
+                    before = tuple(out) + tuple(points[k:])
                     steps.append(KeyPointStep(len(steps) + 1, "final-pass", len(out) - 1, out[-2], out[-1], p,
                                               "collinear", before))
                 out.pop()

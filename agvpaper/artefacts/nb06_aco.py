@@ -349,7 +349,8 @@ def fig12_aco_vs_improved(save: bool = True, runs=None, planners=None):
             else:
                 title += " (query not plannable)"
             ax.set_title(title, fontsize=9)
-            ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.13), fontsize=7, frameon=False)
+            if ax.get_legend_handles_labels()[0]:
+                ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.13), fontsize=7, frameon=False)
     fig.suptitle("Fig. 12 redrawn: ant colony (canonical program) vs improved A*", fontsize=10)
     fig.tight_layout()
     if save:

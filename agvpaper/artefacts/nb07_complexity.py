@@ -154,7 +154,7 @@ def fig13_complexity_models(save: bool = True):
     ax2.set_ylabel("T(n)")
     ax2.set_title("(b) the same models, log-log, with the heap bound", fontsize=9)
     ax2.legend(fontsize=7, loc="upper left")
-    ax2.grid(alpha=0.3, which="both")
+    ax2.grid(alpha=0.3)
     fig.tight_layout()
     if save:
         save_figure(fig, "fig13-complexity-models")
@@ -180,20 +180,25 @@ def fig13_complexity_measured(save: bool = True, sweep=None):
         for dens, d in sub.groupby("density"):
             ax1.loglog(d.n, d.pushes, marker=markers.get(dens, "o"), ms=3.5, lw=0.8, color=_COLORS[alg], alpha=0.85,
                        label=f"{ALGORITHM_LABELS[alg]}: pushes" if dens == 0.2 else None)
-        fit = sub[sub["size"] >= FIT_MIN_SIZE]
-        s, _ = fit_loglog_slope(fit.n, fit.pushes)
-        ax1.text(fit.n.max() * 1.2, fit.pushes[fit.n == fit.n.max()].median(), f"slope {s:.2f}", fontsize=7,
-                 color=_COLORS[alg], va="center")
+        for dens, dy in ((0.2, 2.2 if alg == "dijkstra" else 0.5), (0.0, 1.0)):
+            fit = sub[(sub["size"] >= FIT_MIN_SIZE) & (sub.density == dens)]
+            if alg == "dijkstra" and dens == 0.0 or fit["n"].nunique() < 2:
+                continue
+            s, _ = fit_loglog_slope(fit.n, fit.pushes)
+            last = fit[fit.n == fit.n.max()]
+            what = "empty map" if dens == 0.0 else f"density {dens:g}"
+            ax1.text(float(last.n.iloc[0]) * 1.25, float(last.pushes.iloc[0]) * dy, f"slope {s:.2f} ({what})",
+                     fontsize=6.5, color=_COLORS[alg], va="center")
     n = np.geomspace(df.n.min(), df.n.max(), 100)
     ax1.loglog(n, t_heap_astar(n), color="0.4", ls="--", lw=1, label="$8n\\log_2 n$")
     ax1.loglog(n, n, color="0.6", ls=":", lw=1, label="$n$")
     ax1.loglog(n, t_astar(n), color=_COLORS["improved"], ls="-.", lw=1, label="Eq. 22: $8n^2\\log_2 n$")
-    ax1.set_xlim(df.n.min() / 1.5, df.n.max() * 12)
+    ax1.set_xlim(df.n.min() / 1.5, df.n.max() * 40)
     ax1.set_xlabel("number of map nodes n")
     ax1.set_ylabel("heap pushes (markers: density 0, 0.1, 0.2, 0.3)")
     ax1.set_title("(a) measured work of A*: heap pushes vs the models", fontsize=9)
     ax1.legend(fontsize=6.5, loc="upper left")
-    ax1.grid(alpha=0.3, which="both")
+    ax1.grid(alpha=0.3)
 
     dens = 0.2
     slopes = slopes_frame(df)
@@ -218,7 +223,7 @@ def fig13_complexity_measured(save: bool = True, sweep=None):
     ax2.set_ylabel("T(n) / T(400)")
     ax2.set_title(f"(b) wall time relative to the 20x20 map (density {dens})", fontsize=9)
     ax2.legend(fontsize=6.5, loc="upper left")
-    ax2.grid(alpha=0.3, which="both")
+    ax2.grid(alpha=0.3)
     fig.tight_layout()
     if save:
         save_figure(fig, "fig13-complexity-measured")
