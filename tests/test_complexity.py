@@ -143,3 +143,102 @@ def test_fit_of_eq22_tends_above_two():
 def test_fit_bad_input(n, t, msg):
     with pytest.raises(ValueError, match=msg):
         fit_loglog_slope(n, t)
+
+
+# --- random maps and the sweep (agvpaper.sweep) ---------------------------------------------
+
+from agvpaper import InvalidQueryError, astar  # noqa: E402
+from agvpaper.sweep import SWEEP_COLUMNS, random_square_map, sweep_astar  # noqa: E402
+
+
+@given(size=st.integers(2, 40), density=st.sampled_from([0.0, 0.1, 0.2, 0.3]), seed=st.integers(0, 10_000))
+def test_random_map_query_is_connected_and_spans(size, density, seed):
+    try:
+        q = random_square_map(size, density, seed)
+    except InvalidQueryError as exc:
+        # only allowed when no two free cells are 4-adjacent (tiny maps): check that claim
+        assert "no two connected free cells" in str(exc) or "no free cell" in str(exc)
+        free = np.random.default_rng(seed).random((size, size)) >= density
+        assert not (free[1:, :] & free[:-1, :]).any() and not (free[:, 1:] & free[:, :-1]).any()
+        return
+    assert q.grid.shape == (size, size)
+    assert not q.grid.is_blocked(q.start) and not q.grid.is_blocked(q.goal)
+    assert q.start != q.goal
+    # start has the least x + y and goal the greatest among the cells reachable from start
+    r = astar(q.grid, q.start, q.goal)  # raises NoPathError if not connected
+    assert r.path[0] == q.start and r.path[-1] == q.goal
+    for c in r.path:
+        assert c[0] + c[1] >= q.start[0] + q.start[1]
+        assert c[0] + c[1] <= q.goal[0] + q.goal[1]
+
+
+def test_random_map_is_seeded():
+    a, b = random_square_map(30, 0.2, 5), random_square_map(30, 0.2, 5)
+    assert (a.grid.blocked == b.grid.blocked).all() and a.start == b.start and a.goal == b.goal
+    c = random_square_map(30, 0.2, 6)
+    assert (a.grid.blocked != c.grid.blocked).any()
+
+
+def test_random_map_empty_corners():
+    q = random_square_map(7, 0.0, 0)
+    assert (q.start, q.goal) == ((0, 0), (6, 6))
+
+
+@pytest.mark.parametrize("size,density", [(1, 0.1), (2.5, 0.1), (10, -0.1), (10, 1.0)])
+def test_random_map_bad_arguments(size, density):
+    with pytest.raises(InvalidQueryError):
+        random_square_map(size, density, 0)
+
+
+def test_sweep_dijkstra_expands_every_node_of_an_empty_map():
+    # On an empty map the far corner is the unique farthest cell from (0, 0), so Dijkstra
+    # (H = 0) closes every one of the n = size^2 cells, the goal last: expanded = n exactly;
+    # a cell may be pushed more than once, so only pushes >= expanded is asserted.
+    rows = sweep_astar(sizes=(5, 9), densities=(0.0,), heuristic="zero", budget_s=0.0, max_repeats=3)
+    for row in rows:
+        assert set(row) == set(SWEEP_COLUMNS)
+        assert row["algorithm"] == "dijkstra"
+        assert row["expanded"] == row["n"] == row["size"] ** 2
+        assert row["pushes"] >= row["expanded"]
+        # length of the diagonal: (size - 1) * sqrt(2)
+        assert row["length"] == pytest.approx((row["size"] - 1) * math.sqrt(2))
+        assert row["repeats"] == 3 and row["wall_ms"] > 0
+
+
+# --- the notebook's tables on synthetic input (agvpaper.artefacts.nb07_complexity) ----------
+
+def test_slopes_frame_recovers_synthetic_exponents():
+    import pandas as pd
+
+    from agvpaper.artefacts.nb07_complexity import slopes_frame
+
+    sizes = np.array([64, 128, 256, 512])
+    n = sizes**2
+    rows = [dict(algorithm="astar", size=s, n=k, density=0.2, found=1.0, wall_ms=3e-5 * k**1.2,
+                 expanded=0.5 * k, pushes=2.0 * k) for s, k in zip(sizes, n)]
+    rows += [dict(algorithm="aco", size=s, n=k, density=0.2, found=f, wall_ms=7.0 * k**0.5, expanded=-1, pushes=-1)
+             for s, k, f in zip(sizes, n, [1.0, 1.0, 1.0, 0.0])]
+    out = slopes_frame(pd.DataFrame(rows)).set_index(["algorithm", "quantity"]).slope
+    assert out["astar", "wall_ms"] == pytest.approx(1.2, abs=1e-3)
+    assert out["astar", "expanded"] == pytest.approx(1.0, abs=1e-3)
+    assert out["astar", "pushes"] == pytest.approx(1.0, abs=1e-3)
+    assert out["aco", "wall_ms"] == pytest.approx(0.5, abs=1e-3)
+    assert ("aco", "pushes") not in out.index  # no counts for the ant colony
+
+
+def test_table4_frame_ratios_use_reported_seconds():
+    import pandas as pd
+
+    from agvpaper.artefacts.nb07_complexity import table4_frame
+    from agvpaper.reported import reported_value
+
+    t = pd.DataFrame([
+        dict(map="m", query="q1", algorithm="improved", found=1.0, wall_ms=2.0),
+        dict(map="m", query="q1", algorithm="aco", found=1.0, wall_ms=500.0),
+    ])
+    row = table4_frame(t).iloc[0]
+    p_aco, p_imp = reported_value("table4", "q1", "aco", "seconds"), reported_value("table4", "q1", "improved", "seconds")
+    assert row.paper_aco_s == p_aco and row.paper_improved_s == p_imp
+    assert row.paper_ratio == pytest.approx(round(p_aco / p_imp, 1))
+    assert row.ours_ratio == 250.0  # 500 ms / 2 ms
+    assert row.ours_aco_s == 0.5 and row.ours_improved_s == 0.002

@@ -1,0 +1,180 @@
+"""Notebook 05 (Sec. 4.2): Table 2 and Fig. 11, A* against the improved A*, on the canonical map
+and on the reconstructed paper maps (:mod:`agvpaper.reconstruct`)."""
+
+from __future__ import annotations
+
+from ..figures import save_figure, save_table
+from ..mapio import read_map
+from ..paths import figures_dir, maps_dir, results_dir
+from ..reconstruct import (
+    ALGORITHMS,
+    METRICS,
+    OBJECTIVE_TABLE,
+    PLANS,
+    TARGET_TABLES,
+    VARIANTS,
+    evaluate,
+    load_reconstructed_maps,
+    map_for_query,
+    paper_targets,
+    query_cells,
+    reconstruct_paper_maps,
+    reconstructed_map_path,
+)
+from ..reproduce import Artefact
+
+__all__ = [
+    "CANONICAL_MAP",
+    "QUERIES",
+    "environments",
+    "plans",
+    "table2_frame",
+    "claims_frame",
+    "fig11_astar_vs_improved",
+    "build_maps",
+]
+
+#: The canonical map, in the orientation that gives the paper's A* row of q2 (first row at the
+#: bottom; see ``data/maps/README.md``).
+CANONICAL_MAP = "canonical_aco_20x20_bottom"
+QUERIES = ("q1", "q2")
+
+
+def environments() -> list[tuple[str, dict]]:
+    """``[(environment, {query: (map stem, GridMap)})]``: the canonical map for both queries,
+    and the reconstructed map that serves each query."""
+    canon = read_map(maps_dir() / f"{CANONICAL_MAP}.txt", name=CANONICAL_MAP)
+    recon = load_reconstructed_maps()
+    return [
+        ("canonical (first row at the bottom)", {q: (CANONICAL_MAP, canon) for q in QUERIES}),
+        ("reconstructed", {q: (map_for_query(q), recon[map_for_query(q)]) for q in QUERIES}),
+    ]
+
+
+def plans():
+    """``{(environment, query): (map stem, GridMap, ImprovedResult)}`` with :data:`VARIANTS`."""
+    out = {}
+    for env, maps in environments():
+        for q, (stem, g) in maps.items():
+            ev = evaluate(g, (q,))
+            out[(env, q)] = (stem, g, ev[q]["result"])
+    return out
+
+
+def table2_frame(save: bool = True):
+    """Table 2 (with Table 3's q1 rows) side by side: for every environment, query, algorithm
+    and metric the paper's number, ours and ours - paper (CSV ``table2-astar-vs-improved``)."""
+    import pandas as pd
+
+    targets = paper_targets(QUERIES)
+    cells = query_cells()
+    rows = []
+    for (env, q), (stem, _g, res) in plans().items():
+        s, t = cells[q]
+        for a in ALGORITHMS:
+            m_ours = res.astar_metrics if a == "astar" else res.metrics
+            for m in METRICS:
+                ours = getattr(m_ours, m)
+                paper = targets[q][a][m]
+                rows.append(dict(environment=env, map=stem, query=q,
+                                 start=f"({s[0] + 0.5}, {s[1] + 0.5})", goal=f"({t[0] + 0.5}, {t[1] + 0.5})",
+                                 algorithm=a, metric=m, paper=paper, paper_table=TARGET_TABLES[q],
+                                 ours=float(ours), difference=float(ours) - paper,
+                                 variant=VARIANTS[q].describe()))
+    df = pd.DataFrame(rows)
+    if save:
+        save_table(df, "table2-astar-vs-improved", float_format="%.3f")
+    return df
+
+
+def claims_frame(save: bool = True):
+    """The Sec. 4.2 text's claims (length and turn reductions, absolute and in %) recomputed
+    from our numbers on each environment, beside the paper's (CSV ``table2-claims``)."""
+    import pandas as pd
+
+    from ..reported import reported_value
+
+    t2 = table2_frame(save=False)
+    rows = []
+    for (env, q), grp in t2.groupby(["environment", "query"], sort=False):
+        val = {(r.algorithm, r.metric): r.ours for r in grp.itertuples()}
+        for what, metric in (("length", "length"), ("turn", "turns")):
+            a, i = val[("astar", metric)], val[("improved", metric)]
+            red = a - i
+            pct = 100.0 * red / a if a else float("nan")
+            rows.append(dict(environment=env, query=q, claim=f"{what} reduction",
+                             paper=reported_value("text42", q, "improved_vs_astar", f"{what}_reduction"),
+                             ours=red,
+                             paper_pct=reported_value("text42", q, "improved_vs_astar", f"{what}_reduction_pct"),
+                             ours_pct=pct))
+    df = pd.DataFrame(rows)
+    if save:
+        save_table(df, "table2-claims", float_format="%.3f")
+    return df
+
+
+def fig11_astar_vs_improved(save: bool = True):
+    """Fig. 11 redrawn: A* path and key-point path for both queries (columns) on the canonical
+    and the reconstructed maps (rows), in the paper's axes (x right, y up, 0..20)."""
+    import matplotlib.pyplot as plt
+
+    from ..plotting import plot_cells_path, plot_grid
+
+    pl = plans()
+    envs = [e for e, _ in environments()]
+    fig, axes = plt.subplots(len(envs), len(QUERIES), figsize=(9.6, 10.2), squeeze=False)
+    for r, env in enumerate(envs):
+        for c, q in enumerate(QUERIES):
+            ax = axes[r, c]
+            stem, g, res = pl[(env, q)]
+            plot_grid(ax, g)
+            am, km = res.astar_metrics, res.metrics
+            plot_cells_path(ax, res.astar_path, color="tab:blue", marker=".", linewidth=1.2,
+                            label=f"A*: {am.nodes} nodes, {am.length:.3f}, {am.turns} turns")
+            plot_cells_path(ax, res.key_points, color="tab:red", marker="o", linewidth=1.8,
+                            label=f"improved: {km.nodes} nodes, {km.length:.3f}, {km.turns} turns")
+            s, t = res.astar_path[0], res.astar_path[-1]
+            ax.set_title(f"{env}: {q} ({s[0] + 0.5}, {s[1] + 0.5}) -> ({t[0] + 0.5}, {t[1] + 0.5})\n"
+                         f"map {stem}", fontsize=8.5)
+            ax.legend(loc="lower right", fontsize=7, framealpha=0.9)
+    fig.suptitle("Fig. 11: A* (blue) and improved A* key points (red); start = green square, "
+                 "goal = blue star", fontsize=9.5)
+    fig.tight_layout()
+    if save:
+        save_figure(fig, "fig11-astar-vs-improved")
+    return fig
+
+
+def build_maps():
+    """Validate and load the committed reconstructed maps (the search is not rerun); return
+    their paths and the objective CSV's."""
+    load_reconstructed_maps()
+    return [reconstructed_map_path(p.stem) for p in PLANS] + [results_dir() / f"{OBJECTIVE_TABLE}.csv"]
+
+
+def _rerun_maps():
+    reconstruct_paper_maps(PLANS, write=True)
+
+
+def _build_fig():
+    import matplotlib.pyplot as plt
+
+    plt.close(fig11_astar_vs_improved(save=True))
+    return figures_dir() / "fig11-astar-vs-improved.png"
+
+
+def _build_table():
+    table2_frame(save=True)
+    claims_frame(save=True)
+    return [results_dir() / "table2-astar-vs-improved.csv", results_dir() / "table2-claims.csv"]
+
+
+ARTEFACTS = [
+    Artefact("paper-reconstructed-maps", "map",
+             "The reconstructed paper maps (data/maps/paper_reconstructed_*.txt) and their objective terms",
+             build_maps, rerun=_rerun_maps),
+    Artefact("fig11-astar-vs-improved", "figure",
+             "Fig. 11: A* vs improved A* paths, both queries, canonical and reconstructed maps", _build_fig),
+    Artefact("table2-astar-vs-improved", "table",
+             "Table 2 side by side (paper, ours, difference) and the Sec. 4.2 percentage claims", _build_table),
+]

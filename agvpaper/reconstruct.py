@@ -1,0 +1,610 @@
+"""Reconstructing the paper's unpublished 20x20 map from the numbers of its Tables 2 and 3.
+
+The paper never published the map of its Figs. 11-12, only what A* and the improved A* gave on
+it for two queries: (nodes, length, turns) of each path. This module searches for a map that
+gives the same numbers, and bounds what any map can give.
+
+The search
+----------
+A map is a *layout*: a tuple of axis-aligned obstacle rectangles ``(x, y, w, h)`` of cells on
+a 20x20 grid (Sec. 4.1's standardized obstacles). Two rectangles never touch, not even at a
+corner, so every 8-connected obstacle region of the map is one filled rectangle and
+:func:`agvpaper.obstacles.standardize_obstacles` leaves the map unchanged. The start and goal
+cells of both queries are kept free. :func:`search` is simulated annealing with random
+restarts over such layouts (moves: shift, grow or shrink one rectangle, add, remove or replace
+one), driven by one :class:`numpy.random.Generator` built from the seed, so the same seed
+gives the same map. Its energy is :func:`objective`: the sum over queries, over A* and the
+improved A*, over nodes, length and turns, of ``|ours - paper|`` (the length rounded to the
+paper's three decimals first). It is 0 exactly when every number equals the paper's.
+
+The A* variant is chosen per query (:data:`VARIANTS`): q1's A* path has 30 nodes and length
+29.000, i.e. 29 unit moves and no diagonal one over a displacement (14, 15): a 4-connected
+shortest path; q2's 19 nodes and 22.142 = 8 + 10 sqrt(2) are an 8-connected path with
+diagonal moves, corner cutting allowed as in the canonical MATLAB programs.
+
+The bounds
+----------
+:func:`segment_multisets` enumerates the ways a key-point path of ``k`` segments between cell
+centres can reach a reported length: each segment is an integer vector ``(a, b)`` of length
+``sqrt(a^2 + b^2)``, the vectors add up to the query's displacement. :func:`min_length_bound`
+is the trivial bound that an ``n``-node grid path is at least ``n - 1`` long.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Iterable, Mapping, Sequence
+
+import numpy as np
+
+from .errors import InvalidQueryError, NoPathError
+from .grid import GridMap
+
+__all__ = [
+    "QueryVariant",
+    "VARIANTS",
+    "MAP_SIZE",
+    "METRICS",
+    "ALGORITHMS",
+    "TARGET_TABLES",
+    "paper_targets",
+    "query_cells",
+    "layout_grid",
+    "layout_ok",
+    "evaluate",
+    "objective_terms",
+    "objective",
+    "SearchResult",
+    "search",
+    "segment_multisets",
+    "min_length_bound",
+]
+
+MAP_SIZE = 20
+METRICS = ("nodes", "length", "turns")
+ALGORITHMS = ("astar", "improved")
+#: The penalty of a query with no path (the map cuts the start off the goal).
+NO_PATH_PENALTY = 100.0
+#: Weight of a length difference (per unit of length) against a node or turn (per unit).
+LENGTH_WEIGHT = 10.0
+#: Which printed table gives the targets of each query. Table 2's q1 rows are damaged: the
+#: improved row is lost from the printed table and its A* row prints 50 nodes for a path of
+#: length 29.000, impossible since an n-node grid path is at least n - 1 long
+#: (:func:`min_length_bound`); Table 3 prints the same query whole (30 nodes).
+TARGET_TABLES = {"q1": "table3", "q2": "table2"}
+
+
+@dataclass(frozen=True)
+class QueryVariant:
+    """The A* and key-point options used for one query.
+
+    Attributes
+    ----------
+    connectivity, corner_cutting, tie_break
+        Passed to :func:`agvpaper.astar`.
+    line_of_sight, mode
+        Passed to :func:`agvpaper.keypoints.select_key_points` (the paper's obstacle test of
+        Eqs. 12-15 and the Fig. 7 loop as printed).
+    """
+
+    connectivity: int = 8
+    corner_cutting: bool = True
+    tie_break: str = "fifo"
+    line_of_sight: str = "paper"
+    mode: str = "paper"
+
+    def astar_options(self) -> dict:
+        return dict(connectivity=self.connectivity, corner_cutting=self.corner_cutting, tie_break=self.tie_break)
+
+    def describe(self) -> str:
+        cc = ", corner cutting" if (self.connectivity == 8 and self.corner_cutting) else ""
+        return (f"{self.connectivity}-connected A*{cc}, tie-break {self.tie_break}; "
+                f"key points: line of sight '{self.line_of_sight}', loop '{self.mode}'")
+
+
+#: The A* variant per query (see the module docstring for why).
+VARIANTS: dict[str, QueryVariant] = {
+    "q1": QueryVariant(connectivity=4, corner_cutting=False),
+    "q2": QueryVariant(connectivity=8, corner_cutting=True),
+}
+
+
+def query_cells() -> dict[str, tuple[tuple[int, int], tuple[int, int]]]:
+    """The paper's queries as cells (read from ``data/paper/queries.csv``)."""
+    from .reported import queries
+
+    return queries()
+
+
+def paper_targets(queries: Iterable[str] = ("q1", "q2")) -> dict[str, dict[str, dict[str, float]]]:
+    """The paper's (nodes, length, turns) per query and algorithm, from ``data/paper/reported.csv``.
+
+    Returns ``{query: {"astar": {...}, "improved": {...}}}``; the table used per query is
+    :data:`TARGET_TABLES`. For q2 Table 2 is used (Table 3 prints only its A* row).
+
+    Examples
+    --------
+    >>> t = paper_targets()
+    >>> sorted(t), sorted(t["q1"]), sorted(t["q1"]["astar"])
+    (['q1', 'q2'], ['astar', 'improved'], ['length', 'nodes', 'turns'])
+    """
+    from .reported import reported_value
+
+    out: dict[str, dict[str, dict[str, float]]] = {}
+    for q in queries:
+        if q not in TARGET_TABLES:
+            raise InvalidQueryError(f"unknown query {q!r}; the paper has {', '.join(TARGET_TABLES)}")
+        table = TARGET_TABLES[q]
+        out[q] = {a: {m: reported_value(table, q, a, m) for m in METRICS} for a in ALGORITHMS}
+    return out
+
+
+# ------------------------------------------------------------------------------------------------
+# layouts
+# ------------------------------------------------------------------------------------------------
+Rect = tuple[int, int, int, int]
+
+
+def _protected_cells(qcells=None) -> list[tuple[int, int]]:
+    cells = []
+    for s, g in (query_cells() if qcells is None else qcells).values():
+        cells += [s, g]
+    return cells
+
+
+def _touches(a: Rect, b: Rect) -> bool:
+    """True if the rectangles overlap or touch (sides or corners): gap < 1 cell in x and y."""
+    ax, ay, aw, ah = a
+    bx, by, bw, bh = b
+    return ax <= bx + bw and bx <= ax + aw and ay <= by + bh and by <= ay + ah
+
+
+def layout_ok(rects: Sequence[Rect], protected: Iterable[Sequence[int]] = (), size: int = MAP_SIZE) -> bool:
+    """Whether a layout is admissible: rectangles inside the map, pairwise not touching (not
+    even at a corner, so each is its own standardized obstacle), no protected cell covered.
+
+    Examples
+    --------
+    >>> layout_ok([(0, 0, 2, 2), (3, 0, 1, 1)])
+    True
+    >>> layout_ok([(0, 0, 2, 2), (2, 2, 1, 1)])    # corners touch
+    False
+    >>> layout_ok([(0, 0, 2, 2)], protected=[(1, 1)])
+    False
+    """
+    for r in rects:
+        x, y, w, h = r
+        if w < 1 or h < 1 or x < 0 or y < 0 or x + w > size or y + h > size:
+            return False
+        for px, py in protected:
+            if x <= px < x + w and y <= py < y + h:
+                return False
+    for i in range(len(rects)):
+        for j in range(i + 1, len(rects)):
+            if _touches(rects[i], rects[j]):
+                return False
+    return True
+
+
+def layout_grid(rects: Sequence[Rect], size: int = MAP_SIZE, name: str | None = None) -> GridMap:
+    """The y-up map of a layout.
+
+    >>> print(layout_grid([(1, 0, 2, 1)], size=4).to_text())
+    ....
+    ....
+    ....
+    .##.
+    """
+    return GridMap.from_rectangles(size, size, rects, y_up=True, name=name)
+
+
+# ------------------------------------------------------------------------------------------------
+# evaluation and objective
+# ------------------------------------------------------------------------------------------------
+def evaluate(grid: GridMap, queries: Iterable[str] = ("q1", "q2"),
+             variants: Mapping[str, QueryVariant] | None = None, cells=None) -> dict[str, dict]:
+    """Run A* and the improved A* on ``grid`` for each query (``cells``: :func:`query_cells`).
+
+    Returns ``{query: {"astar": PathMetrics, "improved": PathMetrics, "result": ImprovedResult}}``
+    or ``{query: None}`` for a query with no path.
+    """
+    from .keypoints import improved_astar
+
+    variants = VARIANTS if variants is None else variants
+    cells = query_cells() if cells is None else cells
+    out: dict[str, dict | None] = {}
+    for q in queries:
+        v = variants[q]
+        s, g = cells[q]
+        try:
+            r = improved_astar(grid, s, g, line_of_sight=v.line_of_sight, mode=v.mode, **v.astar_options())
+        except NoPathError:
+            out[q] = None
+            continue
+        out[q] = {"astar": r.astar_metrics, "improved": r.metrics, "result": r}
+    return out
+
+
+def objective_terms(measured: Mapping[str, Mapping | None], targets: Mapping[str, Mapping]) -> dict:
+    """The terms of the objective: ``{(query, algorithm, metric): w * |ours - paper|}``,
+    ``w`` = 1 for nodes and turns, :data:`LENGTH_WEIGHT` for lengths.
+
+    ``measured`` is what :func:`evaluate` returns (PathMetrics per algorithm, or None for
+    no path: every term of that query is then :data:`NO_PATH_PENALTY` / 6). Lengths are
+    rounded to the paper's three decimals before the difference, so a term is 0 exactly when
+    our number prints as the paper's.
+
+    Examples
+    --------
+    >>> from agvpaper.metrics import PathMetrics
+    >>> tg = {"q": {"astar": {"nodes": 3, "length": 2.0, "turns": 1},
+    ...             "improved": {"nodes": 2, "length": 1.414, "turns": 0}}}
+    >>> ours = {"q": {"astar": PathMetrics(3, 2.0, 1), "improved": PathMetrics(2, 2 ** 0.5, 0)}}
+    >>> sum(objective_terms(ours, tg).values())
+    0.0
+    """
+    terms = {}
+    for q, tq in targets.items():
+        mq = measured.get(q)
+        for a in ALGORITHMS:
+            for m in METRICS:
+                if mq is None:
+                    terms[(q, a, m)] = NO_PATH_PENALTY / 6.0
+                    continue
+                ours = getattr(mq[a], m)
+                paper = float(tq[a][m])
+                if m == "length":
+                    d = abs(round(float(ours), 3) - paper)
+                    d = 0.0 if d < 1e-9 else LENGTH_WEIGHT * d
+                else:
+                    d = float(abs(int(ours) - paper))
+                terms[(q, a, m)] = d
+    return terms
+
+
+def objective(grid: GridMap, queries: Iterable[str] = ("q1", "q2"), targets=None,
+              variants: Mapping[str, QueryVariant] | None = None) -> float:
+    """Sum of :func:`objective_terms` for ``grid``: 0 exactly when every number matches."""
+    queries = tuple(queries)
+    targets = paper_targets(queries) if targets is None else targets
+    return float(sum(objective_terms(evaluate(grid, queries, variants), targets).values()))
+
+
+# ------------------------------------------------------------------------------------------------
+# the search
+# ------------------------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class SearchResult:
+    """What :func:`search` returns: the best layout found and how it scores."""
+
+    rects: tuple[Rect, ...]
+    grid: GridMap
+    objective: float
+    terms: dict = field(repr=False)
+    queries: tuple[str, ...]
+    seed: int
+    evaluations: int
+    restarts: int
+
+
+def _random_rect(rng, size: int, max_side: int) -> Rect:
+    w = int(rng.integers(1, max_side + 1))
+    h = int(rng.integers(1, max_side + 1))
+    x = int(rng.integers(0, size - w + 1))
+    y = int(rng.integers(0, size - h + 1))
+    return (x, y, w, h)
+
+
+def _random_layout(rng, n: int, size: int, max_side: int, protected) -> tuple[Rect, ...]:
+    rects: list[Rect] = []
+    tries = 0
+    while len(rects) < n and tries < 50 * n:
+        tries += 1
+        r = _random_rect(rng, size, max_side)
+        if layout_ok(rects + [r], protected, size):
+            rects.append(r)
+    return tuple(rects)
+
+
+def _mutate(rng, rects: tuple[Rect, ...], size: int, max_side: int, n_range, protected):
+    rects = list(rects)
+    u = rng.random()
+    if (u < 0.08 or not rects) and len(rects) < n_range[1]:
+        rects.append(_random_rect(rng, size, max_side))
+    elif u < 0.16 and len(rects) > n_range[0]:
+        rects.pop(int(rng.integers(len(rects))))
+    elif u < 0.24 and rects:
+        rects[int(rng.integers(len(rects)))] = _random_rect(rng, size, max_side)
+    elif rects:
+        i = int(rng.integers(len(rects)))
+        x, y, w, h = rects[i]
+        kind = int(rng.integers(6))
+        step = 1 if rng.random() < 0.5 else -1
+        if kind == 0:
+            x += step
+        elif kind == 1:
+            y += step
+        elif kind == 2:  # move the right edge
+            w += step
+        elif kind == 3:  # move the top edge
+            h += step
+        elif kind == 4:  # move the left edge
+            x, w = x - step, w + step
+        else:  # move the bottom edge
+            y, h = y - step, h + step
+        if w > max_side or h > max_side:
+            return None
+        rects[i] = (x, y, w, h)
+    cand = tuple(sorted(rects))
+    return cand if layout_ok(cand, protected, size) else None
+
+
+def search(queries: Sequence[str] = ("q1", "q2"), *, seed: int = 0, restarts: int = 20, steps: int = 4000,
+           n_rects: tuple[int, int] = (3, 14), max_side: int = 8, t_start: float = 2.0, t_end: float = 0.05,
+           variants: Mapping[str, QueryVariant] | None = None, targets=None, size: int = MAP_SIZE) -> SearchResult:
+    """Simulated annealing with random restarts for a layout that reproduces the paper's numbers.
+
+    Parameters
+    ----------
+    queries : sequence of {"q1", "q2"}
+        The queries the map must serve.
+    seed : int
+        Seeds the one :class:`numpy.random.Generator` of the search: same seed, same map.
+    restarts, steps : int
+        Number of annealing runs and steps per run. Odd runs start from a fresh random layout,
+        even runs from the best layout so far shaken by 1-5 random moves. The search stops
+        early when the objective reaches 0.
+    n_rects : (int, int)
+        Least and most rectangles in a layout.
+    max_side : int
+        Largest rectangle side (cells).
+    t_start, t_end : float
+        Geometric temperature schedule of each run (in objective units).
+    variants, targets
+        Override :data:`VARIANTS` and :func:`paper_targets`.
+
+    Returns
+    -------
+    SearchResult
+
+    Examples
+    --------
+    >>> r = search(("q2",), seed=1, restarts=1, steps=30)
+    >>> r == search(("q2",), seed=1, restarts=1, steps=30)
+    True
+    >>> r.objective >= 0 and layout_ok(r.rects, _protected_cells())
+    True
+    """
+    queries = tuple(queries)
+    targets = paper_targets(queries) if targets is None else targets
+    variants = VARIANTS if variants is None else variants
+    if restarts < 1 or steps < 0:
+        raise InvalidQueryError(f"restarts must be >= 1 and steps >= 0, got {restarts}, {steps}")
+    rng = np.random.default_rng(seed)
+    qcells = query_cells()
+    protected = _protected_cells(qcells)
+    cache: dict[tuple, tuple[float, dict]] = {}
+
+    def energy(rects):
+        hit = cache.get(rects)
+        if hit is None:
+            terms = objective_terms(evaluate(layout_grid(rects, size), queries, variants, qcells), targets)
+            hit = (float(sum(terms.values())), terms)
+            cache[rects] = hit
+        return hit
+
+    best_rects, best_e, best_terms = None, math.inf, None
+    runs = 0
+    for _ in range(restarts):
+        runs += 1
+        if best_rects is not None and runs % 2 == 0:
+            # every second run starts from the best layout so far, shaken by a few moves
+            cur = best_rects
+            for _ in range(int(rng.integers(1, 6))):
+                cand = _mutate(rng, cur, size, max_side, n_rects, protected)
+                cur = cand if cand is not None else cur
+        else:
+            n0 = int(rng.integers(n_rects[0], n_rects[1] + 1))
+            cur = tuple(sorted(_random_layout(rng, n0, size, max_side, protected)))
+        e, terms = energy(cur)
+        if e < best_e:
+            best_rects, best_e, best_terms = cur, e, terms
+        for k in range(steps):
+            if best_e == 0.0:
+                break
+            T = t_start * (t_end / t_start) ** (k / max(steps - 1, 1))
+            cand = _mutate(rng, cur, size, max_side, n_rects, protected)
+            if cand is None:
+                continue
+            ec, tc = energy(cand)
+            if ec <= e or rng.random() < math.exp(-(ec - e) / T):
+                cur, e = cand, ec
+                if e < best_e:
+                    best_rects, best_e, best_terms = cur, e, tc
+        if best_e == 0.0:
+            break
+    grid = layout_grid(best_rects, size)
+    return SearchResult(tuple(best_rects), grid, best_e, best_terms, queries, int(seed), len(cache), runs)
+
+
+# ------------------------------------------------------------------------------------------------
+# bounds
+# ------------------------------------------------------------------------------------------------
+def min_length_bound(nodes: int) -> int:
+    """Least length of a grid path with ``nodes`` cells: every move is 1 or sqrt(2) long.
+
+    >>> min_length_bound(50) > 29.000     # Table 2's 50 nodes cannot go with 29.000
+    True
+    """
+    if nodes < 1:
+        raise InvalidQueryError(f"a path has at least one node, got {nodes}")
+    return nodes - 1
+
+
+def segment_multisets(displacement: Sequence[int], length: float, n_segments: int, *, tol: float = 0.0005,
+                      monotone: bool = True, radius: int = 20) -> list[tuple[tuple[tuple[int, int], ...], float]]:
+    """All multisets of ``n_segments`` integer vectors that add up to ``displacement`` and whose
+    Euclidean lengths add up to ``length`` within ``tol`` (the rounding of a 3-decimal number).
+
+    A key-point path between cell centres is such a sum; an empty answer proves that no
+    key-point path with that many segments has that length. ``monotone=True`` keeps only
+    vectors pointing the way of the displacement in x and in y (the key points of a monotone
+    A* path); otherwise components run over ``-radius..radius``.
+
+    Returns a sorted list of ``(vectors, total_length)``, vectors sorted.
+
+    Examples
+    --------
+    >>> segment_multisets((3, 4), 5.0, 1)
+    [(((3, 4),), 5.0)]
+    >>> segment_multisets((3, 4), 7.0, 2)
+    [(((0, 4), (3, 0)), 7.0)]
+    >>> segment_multisets((3, 4), 6.0, 2)
+    []
+    """
+    dx, dy = (int(v) for v in displacement)
+    if n_segments < 1:
+        raise InvalidQueryError(f"n_segments must be >= 1, got {n_segments}")
+    if monotone:
+        sx = 1 if dx >= 0 else -1
+        sy = 1 if dy >= 0 else -1
+        vecs = [(a * sx, b * sy) for a in range(abs(dx) + 1) for b in range(abs(dy) + 1) if (a, b) != (0, 0)]
+    else:
+        vecs = [(a, b) for a in range(-radius, radius + 1) for b in range(-radius, radius + 1) if (a, b) != (0, 0)]
+    vecs.sort()
+    norms = [math.hypot(a, b) for a, b in vecs]
+    hi = length + tol + 1e-12
+    out = set()
+
+    def rec(start, k, px, py, ln, chosen):
+        # prune: what is left cannot be shorter than the straight remainder
+        if ln + math.hypot(dx - px, dy - py) > hi:
+            return
+        if k == n_segments:
+            if (px, py) == (dx, dy) and abs(ln - length) <= tol + 1e-12:
+                out.add((tuple(chosen), round(ln, 9)))
+            return
+        for i in range(start, len(vecs)):
+            a, b = vecs[i]
+            chosen.append((a, b))
+            rec(i, k + 1, px + a, py + b, ln + norms[i], chosen)
+            chosen.pop()
+
+    rec(0, 0, 0, 0, 0.0, [])
+    return sorted(out)
+
+
+# ------------------------------------------------------------------------------------------------
+# the committed reconstruction: maps in data/maps, objective terms in data/results
+# ------------------------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class ReconstructionPlan:
+    """One map to reconstruct: its file stem, the queries it must serve and the search budget."""
+
+    stem: str
+    queries: tuple[str, ...]
+    seed: int
+    restarts: int
+    steps: int
+
+
+#: The maps written by :func:`reconstruct_paper_maps` (filled in from the exploration recorded
+#: in ``REPRODUCTION.md``).
+PLANS: tuple[ReconstructionPlan, ...] = (
+    ReconstructionPlan("paper_reconstructed_q1", ("q1",), seed=1, restarts=30, steps=5000),
+    ReconstructionPlan("paper_reconstructed_q2", ("q2",), seed=1, restarts=30, steps=5000),
+)
+#: The CSV (in ``data/results/``) of the final objective terms of the committed maps.
+OBJECTIVE_TABLE = "reconstruction-objective"
+
+
+def reconstructed_map_path(stem: str):
+    from .paths import maps_dir
+
+    return maps_dir() / f"{stem}.txt"
+
+
+def terms_frame(stem: str, grid: GridMap, queries: Sequence[str], variants=None):
+    """One row per (query, algorithm, metric): paper, ours, |difference| term, for ``grid``."""
+    import pandas as pd
+
+    variants = VARIANTS if variants is None else variants
+    targets = paper_targets(queries)
+    ev = evaluate(grid, queries, variants)
+    terms = objective_terms(ev, targets)
+    rows = []
+    for q in queries:
+        for a in ALGORITHMS:
+            for m in METRICS:
+                ours = None if ev[q] is None else getattr(ev[q][a], m)
+                rows.append(dict(map=stem, query=q, algorithm=a, metric=m, paper_table=TARGET_TABLES[q],
+                                 paper=targets[q][a][m], ours=ours, term=terms[(q, a, m)],
+                                 variant=variants[q].describe()))
+    return pd.DataFrame(rows)
+
+
+def reconstruct_paper_maps(plans: Sequence[ReconstructionPlan] = PLANS, *, write: bool = True):
+    """Run :func:`search` for every plan, write each map to ``data/maps/<stem>.txt`` and the
+    objective terms to ``data/results/reconstruction-objective.csv``; return the results.
+
+    This is the slow step (minutes); ``python -m agvpaper reproduce --rerun`` calls it.
+    """
+    import time
+
+    import pandas as pd
+
+    from .figures import save_table
+    from .mapio import write_map
+
+    results, frames = [], []
+    for p in plans:
+        t0 = time.perf_counter()
+        r = search(p.queries, seed=p.seed, restarts=p.restarts, steps=p.steps)
+        secs = time.perf_counter() - t0
+        results.append((p, r, secs))
+        if write:
+            comments = [
+                f"Reconstruction of the paper's unpublished 20x20 map (Figs. 11-12) for {', '.join(p.queries)},",
+                "found by agvpaper.reconstruct.search (simulated annealing over non-touching obstacle rectangles)",
+                f"with seed={p.seed}, restarts={p.restarts}, steps={p.steps}: final objective {r.objective:.3f}",
+                f"after {r.evaluations} distinct layouts. Variants: "
+                + "; ".join(f"{q}: {VARIANTS[q].describe()}" for q in p.queries) + ".",
+                "Rectangles (x, y, w, h): " + " ".join(f"({x},{y},{w},{h})" for x, y, w, h in r.rects),
+            ]
+            write_map(r.grid, reconstructed_map_path(p.stem), comments=comments)
+        frames.append(terms_frame(p.stem, r.grid, p.queries))
+    if write:
+        save_table(pd.concat(frames, ignore_index=True), OBJECTIVE_TABLE)
+    return results
+
+
+def load_reconstructed_maps(plans: Sequence[ReconstructionPlan] = PLANS) -> dict[str, GridMap]:
+    """The committed reconstructed maps, ``{stem: GridMap}``, validated: 20x20, query cells free,
+    every obstacle region a filled rectangle."""
+    from .errors import MapFormatError
+    from .mapio import read_map
+    from .obstacles import standardize_obstacles
+
+    cells = query_cells()
+    out = {}
+    for p in plans:
+        g = read_map(reconstructed_map_path(p.stem), name=p.stem)
+        if g.shape != (MAP_SIZE, MAP_SIZE):
+            raise MapFormatError(f"{p.stem}: expected a {MAP_SIZE}x{MAP_SIZE} map, got {g.width}x{g.height}")
+        for s, t in cells.values():
+            for c in (s, t):
+                if g.is_blocked(c):
+                    raise MapFormatError(f"{p.stem}: query cell {c} is an obstacle")
+        if standardize_obstacles(g) != g:
+            raise MapFormatError(f"{p.stem}: an obstacle region is not a filled rectangle")
+        out[p.stem] = g
+    return out
+
+
+def map_for_query(query: str, plans: Sequence[ReconstructionPlan] = PLANS) -> str:
+    """The stem of the reconstructed map that serves ``query``."""
+    for p in plans:
+        if query in p.queries:
+            return p.stem
+    raise InvalidQueryError(f"no reconstructed map serves query {query!r}")
