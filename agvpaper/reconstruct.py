@@ -190,11 +190,11 @@ def layout_ok(rects: Sequence[Rect], protected: Iterable[Sequence[int]] = (), si
 def layout_grid(rects: Sequence[Rect], size: int = MAP_SIZE, name: str | None = None) -> GridMap:
     """The y-up map of a layout.
 
-    >>> print(layout_grid([(1, 0, 2, 1)], size=4).to_text())
-    ....
-    ....
-    ....
-    .##.
+    >>> print(layout_grid([(1, 0, 2, 1)], size=4).to_text(free="-"))
+    ----
+    ----
+    ----
+    -##-
     """
     return GridMap.from_rectangles(size, size, rects, y_up=True, name=name)
 
@@ -342,7 +342,8 @@ def _mutate(rng, rects: tuple[Rect, ...], size: int, max_side: int, n_range, pro
 
 def search(queries: Sequence[str] = ("q1", "q2"), *, seed: int = 0, restarts: int = 20, steps: int = 4000,
            n_rects: tuple[int, int] = (3, 14), max_side: int = 8, t_start: float = 2.0, t_end: float = 0.05,
-           variants: Mapping[str, QueryVariant] | None = None, targets=None, size: int = MAP_SIZE) -> SearchResult:
+           polish: int = 10, variants: Mapping[str, QueryVariant] | None = None, targets=None,
+           size: int = MAP_SIZE) -> SearchResult:
     """Simulated annealing with random restarts for a layout that reproduces the paper's numbers.
 
     Parameters
@@ -361,6 +362,10 @@ def search(queries: Sequence[str] = ("q1", "q2"), *, seed: int = 0, restarts: in
         Largest rectangle side (cells).
     t_start, t_end : float
         Geometric temperature schedule of each run (in objective units).
+    polish : int
+        After the annealing, the ``polish`` best layouts seen are each improved by steepest
+        descent over their whole neighbourhood (:func:`_neighbours`: every one-cell shift or
+        edge move, every removal, every added 1x1 obstacle).
     variants, targets
         Override :data:`VARIANTS` and :func:`paper_targets`.
 
@@ -424,8 +429,46 @@ def search(queries: Sequence[str] = ("q1", "q2"), *, seed: int = 0, restarts: in
                     best_rects, best_e, best_terms = cur, e, tc
         if best_e == 0.0:
             break
+    # polish: best-improvement descent over the whole neighbourhood of the best layouts
+    elite = sorted(((v[0], k) for k, v in cache.items()), key=lambda t: (t[0], t[1]))[:polish]
+    for e0, start in elite:
+        if best_e == 0.0:
+            break
+        cur, e = start, e0
+        while e > 0.0:
+            nbrs = _neighbours(cur, size, max_side, n_rects, protected)
+            scored = [(energy(n)[0], n) for n in nbrs]
+            if not scored:
+                break
+            en, nb = min(scored, key=lambda t: (t[0], t[1]))
+            if en >= e:
+                break
+            cur, e = nb, en
+        if e < best_e:
+            best_rects, best_e, best_terms = cur, e, energy(cur)[1]
     grid = layout_grid(best_rects, size)
     return SearchResult(tuple(best_rects), grid, best_e, best_terms, queries, int(seed), len(cache), runs)
+
+
+def _neighbours(rects: tuple[Rect, ...], size: int, max_side: int, n_range, protected) -> list[tuple[Rect, ...]]:
+    """Every admissible layout one move away: shift or move one edge of a rectangle by one cell,
+    remove a rectangle, or add a 1x1 obstacle anywhere."""
+    out = set()
+    rl = list(rects)
+    for i, (x, y, w, h) in enumerate(rl):
+        for step in (1, -1):
+            for r in ((x + step, y, w, h), (x, y + step, w, h), (x, y, w + step, h), (x, y, w, h + step),
+                      (x - step, y, w + step, h), (x, y - step, w, h + step)):
+                if r[2] > max_side or r[3] > max_side:
+                    continue
+                out.add(tuple(sorted(rl[:i] + [r] + rl[i + 1:])))
+        if len(rl) > n_range[0]:
+            out.add(tuple(sorted(rl[:i] + rl[i + 1:])))
+    if len(rl) < n_range[1]:
+        for yy in range(size):
+            for xx in range(size):
+                out.add(tuple(sorted(rl + [(xx, yy, 1, 1)])))
+    return sorted(c for c in out if layout_ok(c, protected, size))
 
 
 # ------------------------------------------------------------------------------------------------
@@ -509,10 +552,10 @@ class ReconstructionPlan:
     steps: int
 
 
-#: The maps written by :func:`reconstruct_paper_maps` (filled in from the exploration recorded
-#: in ``REPRODUCTION.md``).
+#: The maps written by :func:`reconstruct_paper_maps`: one per query (no single layout serving
+#: both was found); each seed is the best of seeds 1, 3, 4, 5 tried with this budget.
 PLANS: tuple[ReconstructionPlan, ...] = (
-    ReconstructionPlan("paper_reconstructed_q1", ("q1",), seed=1, restarts=30, steps=5000),
+    ReconstructionPlan("paper_reconstructed_q1", ("q1",), seed=3, restarts=30, steps=5000),
     ReconstructionPlan("paper_reconstructed_q2", ("q2",), seed=1, restarts=30, steps=5000),
 )
 #: The CSV (in ``data/results/``) of the final objective terms of the committed maps.

@@ -32,6 +32,7 @@ __all__ = [
     "claims_frame",
     "fig11_astar_vs_improved",
     "build_maps",
+    "segments_frame",
 ]
 
 #: The canonical map, in the orientation that gives the paper's A* row of q2 (first row at the
@@ -136,7 +137,7 @@ def fig11_astar_vs_improved(save: bool = True):
             s, t = res.astar_path[0], res.astar_path[-1]
             ax.set_title(f"{env}: {q} ({s[0] + 0.5}, {s[1] + 0.5}) -> ({t[0] + 0.5}, {t[1] + 0.5})\n"
                          f"map {stem}", fontsize=8.5)
-            ax.legend(loc="lower right", fontsize=7, framealpha=0.9)
+            ax.legend(loc="upper right" if q == "q2" else "lower right", fontsize=7, framealpha=0.9)
     fig.suptitle("Fig. 11: A* (blue) and improved A* key points (red); start = green square, "
                  "goal = blue star", fontsize=9.5)
     fig.tight_layout()
@@ -145,15 +146,45 @@ def fig11_astar_vs_improved(save: bool = True):
     return fig
 
 
+SEGMENTS_TABLE = "reconstruction-segments"
+
+
+def segments_frame(save: bool = True):
+    """Every multiset of integer segment vectors that a key-point path with the paper's node
+    count could be made of, for each query (:func:`agvpaper.reconstruct.segment_multisets`,
+    monotone vectors; CSV ``reconstruction-segments``). Takes ~10 s, so it is cached with the
+    maps and rewritten only by ``reproduce --rerun``."""
+    import pandas as pd
+
+    from ..reconstruct import segment_multisets
+
+    targets = paper_targets(QUERIES)
+    cells = query_cells()
+    rows = []
+    for q in QUERIES:
+        (sx, sy), (gx, gy) = cells[q]
+        n_seg = int(targets[q]["improved"]["nodes"]) - 1
+        length = targets[q]["improved"]["length"]
+        for vecs, total in segment_multisets((gx - sx, gy - sy), length, n_seg):
+            rows.append(dict(query=q, segments=n_seg, paper_length=length,
+                             vectors=" ".join(f"({a},{b})" for a, b in vecs), length=total))
+    df = pd.DataFrame(rows)
+    if save:
+        save_table(df, SEGMENTS_TABLE, float_format="%.6f")
+    return df
+
+
 def build_maps():
     """Validate and load the committed reconstructed maps (the search is not rerun); return
     their paths and the objective CSV's."""
     load_reconstructed_maps()
-    return [reconstructed_map_path(p.stem) for p in PLANS] + [results_dir() / f"{OBJECTIVE_TABLE}.csv"]
+    return [reconstructed_map_path(p.stem) for p in PLANS] + [
+        results_dir() / f"{OBJECTIVE_TABLE}.csv", results_dir() / f"{SEGMENTS_TABLE}.csv"]
 
 
 def _rerun_maps():
     reconstruct_paper_maps(PLANS, write=True)
+    segments_frame(save=True)
 
 
 def _build_fig():

@@ -7,15 +7,22 @@ The ant colony is random, so its side of Table 3 is a distribution over seeds: a
 share). ``python -m agvpaper reproduce --rerun --only aco_seed_sweep`` recomputes both; every
 other artefact here reads the cache (and computes it if it is missing).
 
-Settings (the same for every map and query):
+Settings:
 
-* ant colony: the canonical program's defaults (:func:`agvpaper.aco.aco`: K = 100, M = 50,
-  alpha = 1, beta = 7, rho = 0.3, Q = 1, tau0 = 8, corner cutting allowed);
-* A* and improved A*: :data:`IMPROVED_OPTIONS`, i.e. 8-connected with corner cutting (the
-  canonical program's move rule, so both planners move alike, and the rule under which A*
-  reproduces the paper's q2 row on the bottom-oriented canonical map), the paper's
-  line-of-sight test as written, and the key-point loop with its final collinear pass
-  (``mode="complete"``: the paper's stated result, only key inflections left).
+* ant colony: the canonical program's defaults on every map and query (:data:`ACO_OPTIONS`:
+  K = 100, M = 50, alpha = 1, beta = 7, rho = 0.3, Q = 1, tau0 = 8, 8-connected with corner
+  cutting);
+* A* and improved A*, in two variants (:func:`planner_variants`):
+
+  - ``"table2"``: exactly what the Table 2 notebook (05) uses, per query
+    (:data:`agvpaper.reconstruct.VARIANTS`: q1 4-connected, q2 8-connected with corner
+    cutting; the paper's line-of-sight test and Fig. 7 loop as printed), so our Table 3 rows of
+    A* and improved A* are our Table 2 rows;
+  - ``"same-moves"``: A* with the ant colony's move rule (8-connected, corner cutting), same
+    key-point options: the comparison on one graph.
+
+Maps (:func:`comparison_maps`): the canonical map in both orientations for both queries, and
+each ``data/maps/paper_reconstructed_*.txt`` for the query it was reconstructed for.
 """
 
 from __future__ import annotations
@@ -41,7 +48,9 @@ from ..reproduce import Artefact
 __all__ = [
     "SWEEP_SEEDS",
     "ACO_OPTIONS",
-    "IMPROVED_OPTIONS",
+    "KEYPOINT_OPTIONS",
+    "planner_variants",
+    "map_queries",
     "FIG12_SEED",
     "comparison_maps",
     "run_seed_sweep",
@@ -61,8 +70,11 @@ __all__ = [
 SWEEP_SEEDS: tuple[int, ...] = tuple(range(30))
 #: The ant colony's parameters: the canonical program's defaults.
 ACO_OPTIONS = dict(ants=50, iterations=100, alpha=1.0, beta=7.0, rho=0.3, q=1.0, tau0=8.0, corner_cutting=True)
-#: Options of A* and the improved A* in this comparison.
-IMPROVED_OPTIONS = dict(corner_cutting=True, line_of_sight="paper", mode="complete")
+#: Key-point options of the improved A* (the paper's line-of-sight test and Fig. 7 loop as
+#: printed; those of the Table 2 notebook).
+KEYPOINT_OPTIONS = dict(line_of_sight="paper", mode="paper")
+#: The ant colony's move rule, for the ``"same-moves"`` variant.
+SAME_MOVES = dict(connectivity=8, corner_cutting=True)
 #: The seed whose best path Fig. 12 draws (the first of the sweep; the sweep gives the spread).
 FIG12_SEED = 0
 
@@ -76,7 +88,42 @@ def comparison_maps() -> dict[str, GridMap]:
     d = maps_dir()
     files = [d / "canonical_aco_20x20_top.txt", d / "canonical_aco_20x20_bottom.txt"]
     files += sorted(d.glob("paper_reconstructed*.txt"))
-    return {p.stem: read_map(p) for p in files if p.exists()}
+    return {p.stem: read_map(p, name=p.stem) for p in files if p.exists()}
+
+
+def map_queries(stem: str) -> tuple[str, ...]:
+    """The queries run on a map: both on the canonical maps; on a reconstructed map the
+    queries it was reconstructed for (``paper_reconstructed_q1`` -> ``("q1",)``)."""
+    if stem.startswith("paper_reconstructed"):
+        try:
+            from ..reconstruct import PLANS
+
+            for plan in PLANS:
+                if plan.stem == stem:
+                    return tuple(plan.queries)
+        except ImportError:  # pragma: no cover - the reconstruction module is optional here
+            pass
+        served = tuple(q for q in queries() if stem.endswith("_" + q))
+        if served:
+            return served
+    return tuple(queries())
+
+
+def planner_variants() -> dict[str, dict[str, dict]]:
+    """``{variant: {query: options of improved_astar}}`` (see the module docstring)."""
+    try:
+        from ..reconstruct import VARIANTS
+
+        table2 = {q: dict(line_of_sight=v.line_of_sight, mode=v.mode, **v.astar_options()) for q, v in VARIANTS.items()}
+    except ImportError:  # pragma: no cover
+        table2 = {q: dict(SAME_MOVES, **KEYPOINT_OPTIONS) for q in queries()}
+    return {"table2": table2, "same-moves": {q: dict(SAME_MOVES, **KEYPOINT_OPTIONS) for q in queries()}}
+
+
+def _describe(opts: dict) -> str:
+    conn = opts.get("connectivity", 8)
+    cc = ", corner cutting" if conn == 8 and opts.get("corner_cutting") else ""
+    return f"{conn}-connected A*{cc}"
 
 
 def _path_text(path) -> str:
@@ -103,8 +150,10 @@ def run_seed_sweep(seeds=SWEEP_SEEDS, maps: dict[str, GridMap] | None = None, **
     opts.update(aco_options)
     maps = comparison_maps() if maps is None else maps
     runs, curves = [], []
+    cells = queries()
     for mname, grid in maps.items():
-        for qname, (s, t) in queries().items():
+        for qname in map_queries(mname):
+            s, t = cells[qname]
             for seed in seeds:
                 row = dict(map=mname, query=qname, seed=int(seed), found=False, nodes=math.nan, length=math.nan,
                            turns=math.nan, best_iteration=math.nan, dead_share=math.nan, wall_time_s=math.nan,
@@ -174,27 +223,28 @@ def sweep_summary(runs=None):
 
 
 def planner_rows(maps: dict[str, GridMap] | None = None):
-    """A* and improved A* (:data:`IMPROVED_OPTIONS`) on every map and query: one row each,
-    with the paths (cells for A*, key points for the improved A*)."""
+    """A* and improved A* in both :func:`planner_variants` on every map and its queries: one row
+    per (map, query, variant, algorithm), with the path (cells for A*, key points for the
+    improved A*) and the A* options (``moves``)."""
     import pandas as pd
 
     from ..keypoints import improved_astar
 
     maps = comparison_maps() if maps is None else maps
-    astar_opts = {k: v for k, v in IMPROVED_OPTIONS.items() if k not in ("line_of_sight", "mode")}
+    cells = queries()
     rows = []
-    for m, grid in maps.items():
-        for q, (s, t) in queries().items():
-            try:
-                a = astar(grid, s, t, **astar_opts)
-                imp = improved_astar(grid, s, t, **IMPROVED_OPTIONS)
-            except AgvPaperError:
-                continue
-            am, km = path_metrics(a.path), imp.metrics
-            rows.append(dict(map=m, query=q, algorithm="astar", nodes=am.nodes, length=am.length, turns=am.turns,
-                             path=_path_text(a.path)))
-            rows.append(dict(map=m, query=q, algorithm="improved", nodes=km.nodes, length=km.length, turns=km.turns,
-                             path=_path_text(imp.key_points)))
+    for variant, per_query in planner_variants().items():
+        for m, grid in maps.items():
+            for q in map_queries(m):
+                s, t = cells[q]
+                try:
+                    imp = improved_astar(grid, s, t, **per_query[q])
+                except AgvPaperError:
+                    continue
+                am, km = imp.astar_metrics, imp.metrics
+                for alg, met, path in (("astar", am, imp.astar_path), ("improved", km, imp.key_points)):
+                    rows.append(dict(map=m, query=q, variant=variant, moves=_describe(per_query[q]), algorithm=alg,
+                                     nodes=met.nodes, length=met.length, turns=met.turns, path=_path_text(path)))
     return pd.DataFrame(rows)
 
 
@@ -213,7 +263,7 @@ def _paper_kind(q, alg):
     return "/".join(sorted(kinds)) if len(kinds) else ""
 
 
-def table3_frame(runs=None, planners=None):
+def table3_frame(runs=None, planners=None, variant: str = "table2"):
     """Table 3 side by side: the paper's nodes, length and turns (``paper_*``; the ant colony's
     are ``derived`` from the text, not printed; the improved A* row of q2, lost from the printed
     Table 3, is taken from Table 2) beside ours. For the ant colony ``nodes``,
@@ -234,15 +284,17 @@ def table3_frame(runs=None, planners=None):
                            paper_turns=_paper(table, q, alg, "turns"))
                 if alg == "aco":
                     s = summ[(summ["map"] == m) & (summ["query"] == q)].iloc[0]
-                    row.update(seeds=int(s.seeds), found=int(s.found), nodes=s.nodes_mean, length=s.length_mean,
+                    row.update(moves="8-connected ants, corner cutting", seeds=int(s.seeds), found=int(s.found), nodes=s.nodes_mean, length=s.length_mean,
                                length_std=s.length_std, length_min=s.length_min, length_max=s.length_max,
                                turns=s.turns_mean, turns_std=s.turns_std, turns_min=s.turns_min, turns_max=s.turns_max)
                 else:
-                    p = planners[(planners["map"] == m) & (planners["query"] == q) & (planners.algorithm == alg)]
+                    p = planners[(planners["map"] == m) & (planners["query"] == q) & (planners.algorithm == alg)
+                                 & (planners.variant == variant)]
                     if len(p):
-                        row.update(nodes=p.nodes.iloc[0], length=p.length.iloc[0], turns=p.turns.iloc[0])
+                        row.update(moves=p.moves.iloc[0], nodes=p.nodes.iloc[0], length=p.length.iloc[0],
+                                   turns=p.turns.iloc[0])
                 rows.append(row)
-    cols = ["map", "query", "algorithm", "paper_kind", "paper_nodes", "paper_length", "paper_turns", "nodes", "length",
+    cols = ["map", "query", "algorithm", "moves", "paper_kind", "paper_nodes", "paper_length", "paper_turns", "nodes", "length",
             "length_std", "length_min", "length_max", "turns", "turns_std", "turns_min", "turns_max", "seeds", "found"]
     return pd.DataFrame(rows).reindex(columns=cols)
 
@@ -261,7 +313,7 @@ def table3_display(t3=None):
     rows = []
     for r in t3.itertuples(index=False):
         star = "*" if "derived" in r.paper_kind else ""
-        row = {"map": r.map, "query": r.query, "algorithm": r.algorithm}
+        row = {"map": r.map, "query": r.query, "algorithm": r.algorithm, "moves": r.moves}
         for metric, fmt in (("nodes", ".0f"), ("length", ".3f"), ("turns", ".0f")):
             row[f"paper {metric}"] = num(getattr(r, f"paper_{metric}"), fmt) + star
             v = getattr(r, metric)
@@ -285,11 +337,19 @@ _CLAIMS = {
 }
 
 
+def _by_variant(runs, planners):
+    variants = list(dict.fromkeys(planners.variant)) if "variant" in planners else ["table2"]
+    for variant in variants:
+        for (m, q), grp in runs.groupby(["map", "query"], sort=False):
+            yield (m, q, variant), grp
+
+
 def claims_frame(runs=None, planners=None):
     """The Sec. 4.3 claims recomputed: improved minus ant colony, absolute and in % of the ant
     colony's value (the paper's base: 1.897 / 23.550 = 8 %, 4 / 10 = 40 %).
 
-    Columns: map, query, metric, paper_change, paper_pct (signed: negative = the improved A*
+    Columns: map, query, variant and moves (of the A* under the improved A*, see
+    :func:`planner_variants`), metric, paper_change, paper_pct (signed: negative = the improved A*
     is shorter / turns less), improved (ours), aco_mean, change_vs_mean, pct_vs_mean,
     pct_min, pct_max (over the seeds: the spread of the claim), and the share of seeds for
     which the claim's direction holds (``same_sign_share``).
@@ -299,8 +359,9 @@ def claims_frame(runs=None, planners=None):
     runs = load_seed_sweep() if runs is None else runs
     planners = planner_rows() if planners is None else planners
     rows = []
-    for (m, q), grp in runs[runs.found].groupby(["map", "query"], sort=False):
-        imp = planners[(planners["map"] == m) & (planners["query"] == q) & (planners.algorithm == "improved")]
+    for (m, q, variant), grp in _by_variant(runs[runs.found], planners):
+        imp = planners[(planners["map"] == m) & (planners["query"] == q) & (planners.algorithm == "improved")
+                       & (planners.variant == variant)]
         if not len(imp):
             continue
         for metric in ("length", "turns"):
@@ -309,7 +370,7 @@ def claims_frame(runs=None, planners=None):
             per_seed = grp[metric].astype(float).to_numpy()
             pct = 100 * (ours - per_seed) / per_seed
             mean = per_seed.mean()
-            rows.append(dict(map=m, query=q, metric=metric,
+            rows.append(dict(map=m, query=q, variant=variant, moves=imp.moves.iloc[0], metric=metric,
                              paper_change=sign * reported_value("text43", q, "improved_vs_aco", dname),
                              paper_pct=sign * reported_value("text43", q, "improved_vs_aco", pname),
                              improved=ours, aco_mean=mean, change_vs_mean=ours - mean,
@@ -321,36 +382,40 @@ def claims_frame(runs=None, planners=None):
 # --- figures ----------------------------------------------------------------------------------
 
 
-def fig12_aco_vs_improved(save: bool = True, runs=None, planners=None):
+def fig12_aco_vs_improved(save: bool = True, runs=None, planners=None, variant: str = "table2"):
     """Fig. 12 redrawn: ant colony best path (seed :data:`FIG12_SEED`) and improved A* key
-    points, one row per map, one column per query."""
+    points (``variant`` of :func:`planner_variants`), one panel per map and query."""
     import matplotlib.pyplot as plt
 
     runs = load_seed_sweep() if runs is None else runs
     planners = planner_rows() if planners is None else planners
     maps = comparison_maps()
-    qs = queries()
-    fig, axes = plt.subplots(len(maps), len(qs), figsize=(4.4 * len(qs), 5.0 * len(maps)), squeeze=False)
-    for i, (m, grid) in enumerate(maps.items()):
-        for j, q in enumerate(qs):
-            ax = axes[i, j]
-            plot_grid(ax, grid)
-            r = runs[(runs["map"] == m) & (runs["query"] == q) & (runs.seed == FIG12_SEED)]
-            title = f"{m}, {q}"
-            if len(r) and r.found.iloc[0]:
-                cells = _path_cells(r.path.iloc[0])
-                plot_cells_path(ax, cells, color="tab:orange", marker=".", linewidth=3.2, alpha=0.75,
-                                label=f"ant colony (seed {FIG12_SEED}): {r.length.iloc[0]:.3f}, {int(r.turns.iloc[0])} turns")
-            imp = planners[(planners["map"] == m) & (planners["query"] == q) & (planners.algorithm == "improved")]
-            if len(imp):
-                keys = _path_cells(imp.path.iloc[0])
-                plot_path(ax, [cell_centre(c) for c in keys], color="tab:blue", marker="o", linewidth=1.4,
-                          label=f"improved A*: {imp.length.iloc[0]:.3f}, {int(imp.turns.iloc[0])} turns")
-            else:
-                title += " (query not plannable)"
-            ax.set_title(title, fontsize=9)
-            if ax.get_legend_handles_labels()[0]:
-                ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.13), fontsize=7, frameon=False)
+    panels = [(m, q) for m in maps for q in map_queries(m)]
+    nrows = (len(panels) + 1) // 2
+    fig, axes = plt.subplots(nrows, 2, figsize=(8.8, 5.0 * nrows), squeeze=False)
+    for ax in axes.flat[len(panels):]:
+        ax.set_visible(False)
+    for ax, (m, q) in zip(axes.flat, panels):
+        grid = maps[m]
+        plot_grid(ax, grid)
+        r = runs[(runs["map"] == m) & (runs["query"] == q) & (runs.seed == FIG12_SEED)]
+        title = f"{m}, {q}"
+        if len(r) and r.found.iloc[0]:
+            cells = _path_cells(r.path.iloc[0])
+            plot_cells_path(ax, cells, color="tab:orange", marker=".", linewidth=3.2, alpha=0.75,
+                            label=f"ant colony (seed {FIG12_SEED}): {r.length.iloc[0]:.3f}, {int(r.turns.iloc[0])} turns")
+        imp = planners[(planners["map"] == m) & (planners["query"] == q) & (planners.algorithm == "improved")
+                       & (planners.variant == variant)]
+        if len(imp):
+            keys = _path_cells(imp.path.iloc[0])
+            plot_path(ax, [cell_centre(c) for c in keys], color="tab:blue", marker="o", linewidth=1.4,
+                      label=f"improved A* ({imp.moves.iloc[0]}): {imp.length.iloc[0]:.3f}, "
+                            f"{int(imp.turns.iloc[0])} turns")
+        else:
+            title += " (query not plannable)"
+        ax.set_title(title, fontsize=9)
+        if ax.get_legend_handles_labels()[0]:
+            ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.13), fontsize=7, frameon=False)
     fig.suptitle("Fig. 12 redrawn: ant colony (canonical program) vs improved A*", fontsize=10)
     fig.tight_layout()
     if save:
@@ -364,41 +429,38 @@ def fig_aco_convergence(save: bool = True, curves=None):
     import matplotlib.pyplot as plt
 
     curves = load_seed_curves() if curves is None else curves
-    keys = list(dict.fromkeys(zip(curves["map"], curves["query"])))
-    maps = list(dict.fromkeys(k[0] for k in keys))
-    qs = list(dict.fromkeys(k[1] for k in keys))
-    fig, axes = plt.subplots(len(maps), len(qs), figsize=(5.0 * len(qs), 3.4 * len(maps)), squeeze=False)
-    for i, m in enumerate(maps):
-        for j, q in enumerate(qs):
-            ax = axes[i, j]
-            c = curves[(curves["map"] == m) & (curves["query"] == q)]
-            if not len(c):
-                ax.set_visible(False)
-                continue
-            wide = c.pivot(index="iteration", columns="seed", values="best_length")
-            running = np.fmin.accumulate(wide.to_numpy(), axis=0)
-            it = wide.index.to_numpy()
-            with warnings.catch_warnings():  # all-NaN rows before any ant arrived
-                warnings.simplefilter("ignore", RuntimeWarning)
-                med = np.nanmedian(running, axis=1)
-                lo, hi = np.nanmin(running, axis=1), np.nanmax(running, axis=1)
-            ax.fill_between(it, lo, hi, color="tab:green", alpha=0.15, lw=0, label=f"running best, {wide.shape[1]} seeds (min-max)")
-            ax.plot(it, med, color="tab:green", lw=1.6, label="running best, median over seeds")
-            s0 = c[c.seed == FIG12_SEED]
-            ax.plot(s0.iteration, s0.best_length, color="tab:orange", lw=1.0, label=f"best of iteration (seed {FIG12_SEED})")
-            ax.plot(s0.iteration, s0.mean_length, color="tab:red", lw=1.0, ls="--", label=f"mean of arrived ants (seed {FIG12_SEED})")
-            ax.set_xlabel("iteration")
-            ax.set_ylabel("path length")
-            ax.set_title(f"{m}, {q}", fontsize=9)
-            ax2 = ax.twinx()
-            dead = c.pivot(index="iteration", columns="seed", values="dead_share").to_numpy().mean(axis=1)
-            ax2.plot(it, 100 * dead, color="0.4", lw=1.0, ls=":", label="dead ants, mean over seeds")
-            ax2.set_ylim(0, 100)
-            ax2.set_ylabel("dead ants (%)")
-            h1, l1 = ax.get_legend_handles_labels()
-            h2, l2 = ax2.get_legend_handles_labels()
+    panels = list(dict.fromkeys(zip(curves["map"], curves["query"])))
+    nrows = (len(panels) + 1) // 2
+    fig, axes = plt.subplots(nrows, 2, figsize=(10.0, 3.4 * nrows + 0.4), squeeze=False)
+    for ax in axes.flat[len(panels):]:
+        ax.set_visible(False)
+    h1 = l1 = h2 = l2 = []
+    for ax, (m, q) in zip(axes.flat, panels):
+        c = curves[(curves["map"] == m) & (curves["query"] == q)]
+        wide = c.pivot(index="iteration", columns="seed", values="best_length")
+        running = np.fmin.accumulate(wide.to_numpy(), axis=0)
+        it = wide.index.to_numpy()
+        with warnings.catch_warnings():  # all-NaN rows before any ant arrived
+            warnings.simplefilter("ignore", RuntimeWarning)
+            med = np.nanmedian(running, axis=1)
+            lo, hi = np.nanmin(running, axis=1), np.nanmax(running, axis=1)
+        ax.fill_between(it, lo, hi, color="tab:green", alpha=0.15, lw=0, label=f"running best, {wide.shape[1]} seeds (min-max)")
+        ax.plot(it, med, color="tab:green", lw=1.6, label="running best, median over seeds")
+        s0 = c[c.seed == FIG12_SEED]
+        ax.plot(s0.iteration, s0.best_length, color="tab:orange", lw=1.0, label=f"best of iteration (seed {FIG12_SEED})")
+        ax.plot(s0.iteration, s0.mean_length, color="tab:red", lw=1.0, ls="--", label=f"mean of arrived ants (seed {FIG12_SEED})")
+        ax.set_xlabel("iteration")
+        ax.set_ylabel("path length")
+        ax.set_title(f"{m}, {q}", fontsize=9)
+        ax2 = ax.twinx()
+        dead = c.pivot(index="iteration", columns="seed", values="dead_share").to_numpy().mean(axis=1)
+        ax2.plot(it, 100 * dead, color="0.4", lw=1.0, ls=":", label="dead ants, mean over seeds")
+        ax2.set_ylim(0, 100)
+        ax2.set_ylabel("dead ants (%)")
+        h1, l1 = ax.get_legend_handles_labels()
+        h2, l2 = ax2.get_legend_handles_labels()
     fig.suptitle("Ant colony convergence (K = 100 iterations, M = 50 ants)", fontsize=10)
-    fig.tight_layout(rect=(0, 0.07, 1, 1))
+    fig.tight_layout(rect=(0, 0.6 / (3.4 * nrows + 0.4), 1, 1))
     fig.legend(h1 + h2, l1 + l2, loc="lower center", ncol=3, fontsize=7.5, frameon=False)
     if save:
         save_figure(fig, "aco-convergence")
