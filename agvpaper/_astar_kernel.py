@@ -62,8 +62,11 @@ def _swap(kf, kt, kc, hn, hg, i, j):
 
 
 @njit(cache=True)
-def search(blocked, start, goal, connectivity, corner_cutting, hcode, tcode, trace_cap):
+def search(blocked, start, goal, ddx, ddy, corner_cutting, hcode, tcode, trace_cap):
     """Run A* on ``blocked`` (bool, shape (H, W), indexed [y, x]); cells are flat ids y*W + x.
+
+    ``ddx, ddy`` (int64 arrays) are the children's moves in generation order; a move with both
+    components non-zero is a diagonal (cost sqrt 2, subject to the corner rule).
 
     Returns ``(found, parent, g, expanded, pushes, reopened, ev_kind, ev_node, ev_parent,
     ev_g, ev_f, n_events)``. ``parent[v] = -1`` for the start and unreached cells.
@@ -74,14 +77,13 @@ def search(blocked, start, goal, connectivity, corner_cutting, hcode, tcode, tra
     parent = np.full(n, -1, dtype=np.int64)
     closed = np.zeros(n, dtype=np.bool_)
 
-    # children directions (dx, dy), y up: E, N, W, S first, then NE, NW, SW, SE
-    if connectivity == 8:
-        ndir = 8
-    else:
-        ndir = 4
-    ddx = np.array([1, 0, -1, 0, 1, -1, -1, 1], dtype=np.int64)
-    ddy = np.array([0, 1, 0, -1, 1, 1, -1, -1], dtype=np.int64)
-    dcost = np.array([1.0, 1.0, 1.0, 1.0, SQRT2, SQRT2, SQRT2, SQRT2])
+    ndir = ddx.shape[0]
+    diag = np.zeros(ndir, dtype=np.bool_)
+    dcost = np.ones(ndir)
+    for k in range(ndir):
+        if ddx[k] != 0 and ddy[k] != 0:
+            diag[k] = True
+            dcost[k] = SQRT2
 
     cap = 1024
     kf = np.empty(cap, dtype=np.int64)
@@ -174,7 +176,7 @@ def search(blocked, start, goal, connectivity, corner_cutting, hcode, tcode, tra
                 continue
             if blocked[vy, vx]:
                 continue
-            if k >= 4 and not corner_cutting:
+            if diag[k] and not corner_cutting:
                 if blocked[uy, vx] or blocked[vy, ux]:
                     continue
             v = vy * W + vx

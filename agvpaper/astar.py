@@ -105,6 +105,23 @@ class PlanResult:
         return [(c, g, f) for c, (g, f, _) in rows], closed
 
 
+def _check_directions(connectivity: int, directions) -> tuple[np.ndarray, np.ndarray]:
+    allowed = DIRECTIONS if connectivity == 8 else DIRECTIONS[:4]
+    if directions is None:
+        order = allowed
+    else:
+        try:
+            order = tuple((int(dx), int(dy)) for dx, dy in directions)
+        except (TypeError, ValueError):
+            raise InvalidQueryError(f"directions must be a sequence of (dx, dy) integer moves, got {directions!r}") from None
+        if sorted(order) != sorted(allowed):
+            raise InvalidQueryError(
+                f"directions must list each of the {len(allowed)} moves of {connectivity}-connectivity exactly once, "
+                f"got {list(order)}"
+            )
+    return (np.array([d[0] for d in order], dtype=np.int64), np.array([d[1] for d in order], dtype=np.int64))
+
+
 def _check_options(connectivity, heuristic, tie_break) -> tuple[int, int, int]:
     if isinstance(connectivity, bool) or connectivity not in (4, 8):
         raise InvalidQueryError(f"connectivity must be 4 or 8, got {connectivity!r}")
@@ -124,6 +141,7 @@ def astar(
     corner_cutting: bool = False,
     heuristic: str = "euclidean",
     tie_break: str = "fifo",
+    directions=None,
     trace: bool = False,
 ) -> PlanResult:
     """Shortest grid path from ``start`` to ``goal`` by A* (the paper's Sec. 2).
@@ -154,6 +172,11 @@ def astar(
         equal-length paths this decides which one comes out, and so the number of turns. A
         child's parent changes only when the new cost is smaller by more than 1e-9, so the first
         parent found wins ties.
+    directions : sequence of (dx, dy), optional
+        The order in which the children are generated (Fig. 1); a permutation of
+        :data:`DIRECTIONS` (of its first four, straight moves, with ``connectivity=4``). The
+        default is :data:`DIRECTIONS`. Like ``tie_break`` it only changes which of several
+        equally short paths is returned.
     trace : bool
         Record every change of the open and close tables in ``result.events``.
 
@@ -195,12 +218,13 @@ def astar(
     if not isinstance(grid, GridMap):
         raise InvalidQueryError(f"grid must be a GridMap, got {type(grid).__name__}")
     conn, hcode, tcode = _check_options(connectivity, heuristic, tie_break)
+    ddx, ddy = _check_directions(conn, directions)
     s = grid.check_free_cell(start, "start")
     t = grid.check_free_cell(goal, "goal")
     n = grid.width * grid.height
     cap = (10 * n + 16) if trace else 0
     found, parent, g, expanded, pushes, reopened, ek, en, ep, eg, ef, nev = _k.search(
-        grid.blocked, s, t, conn, bool(corner_cutting), hcode, tcode, cap
+        grid.blocked, s, t, ddx, ddy, bool(corner_cutting), hcode, tcode, cap
     )
     if not found:
         reach = int(np.isfinite(g).sum())

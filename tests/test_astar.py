@@ -208,3 +208,21 @@ def test_corner_cutting_breaks_the_movingai_convention():
     rows = read_movingai_scenarios(_scen_path("maze-32-32-2"))[:60]
     diffs = [sc.optimal_length - astar(g, sc.start, sc.goal, corner_cutting=True).length for sc in rows]
     assert max(diffs) > 0.1 and min(diffs) > -1e-6
+
+
+def test_directions_permutation_changes_only_the_choice_among_equal_paths():
+    g = GridMap.empty(6, 6)
+    default = astar(g, (0, 0), (5, 2), connectivity=4)
+    # generating N before E: with FIFO ties the first equal-cost parent found is the one to the south
+    swapped = astar(g, (0, 0), (5, 2), connectivity=4, directions=[(0, 1), (1, 0), (-1, 0), (0, -1)])
+    assert default.length == swapped.length == 7
+    assert default.path != swapped.path
+
+
+@pytest.mark.parametrize(
+    "directions, connectivity",
+    [([(1, 0)] * 8, 8), ([(1, 1), (0, 1), (-1, 0), (0, -1)], 4), ("abc", 8), ([(1, 0), (0, 1), (-1, 0)], 4)],
+)
+def test_bad_directions(directions, connectivity):
+    with pytest.raises(InvalidQueryError, match="directions"):
+        astar(GridMap.empty(3, 3), (0, 0), (2, 2), connectivity=connectivity, directions=directions)
