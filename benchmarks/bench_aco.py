@@ -5,10 +5,12 @@ Run::
 
     /tmp/venv/bin/python benchmarks/bench_aco.py [--repeats 7]
 
-Prints, per map and query, the median wall time (and CPU time) of ``repeats`` ant colony runs
-(seeds 0 .. repeats-1), the median time of the improved A*, their ratio, and the paper's MATLAB
-times and ratio (read from data/paper/reported.csv). The speed target of issue 5 is a median
-ant colony run under 0.5 s. Wall time depends on the load of the machine; CPU time less so.
+Prints, per map and query (a reconstructed map only for the query it was reconstructed for),
+the median wall time (and CPU time) of ``repeats`` ant colony runs (seeds 0 .. repeats-1), the
+median time of the improved A* (with the Table 2 notebook's A* variant for that query), their
+ratio, and the paper's MATLAB times and ratio (read from data/paper/reported.csv). The speed
+target of issue 5 is a median ant colony run under 0.5 s. Wall time depends on the load of the
+machine; CPU time less so.
 """
 
 from __future__ import annotations
@@ -46,21 +48,24 @@ def main(argv=None) -> int:
     args = ap.parse_args(argv)
 
     try:
-        from agvpaper.artefacts.nb06_aco import IMPROVED_OPTIONS  # the notebook's options
         from agvpaper.keypoints import improved_astar
     except ImportError:  # written by another part of the project; the benchmark works without it
         improved_astar = None
+    from agvpaper.artefacts.nb06_aco import map_queries, planner_variants
+
+    options = planner_variants()["table2"]  # the Table 2 / Table 3 notebooks' A* per query
 
     aco(GridMap.empty(4, 4), (0, 0), (3, 3), ants=2, iterations=2, seed=0)  # warm imports
     if improved_astar is not None:
-        improved_astar(GridMap.empty(3, 3), (0, 0), (2, 2), **IMPROVED_OPTIONS)  # compile the kernels
+        improved_astar(GridMap.empty(3, 3), (0, 0), (2, 2), **options["q1"])  # compile the kernels
 
     load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
     print(f"cores: {os.cpu_count()}, load average (1 min) at start: {load:.2f}")
     print(f"{'map':28s} {'query':5s} {'ACO wall':>9s} {'ACO cpu':>8s} {'improved':>10s} {'ratio':>8s} "
           f"{'paper ACO':>9s} {'paper imp':>9s} {'paper ratio':>11s}")
     for mname, grid in _maps().items():
-        for q, (s, t) in queries().items():
+        for q in map_queries(mname):
+            s, t = queries()[q]
             try:
                 aco_wall, aco_cpu = _median_times(lambda i: aco(grid, s, t, seed=i), args.repeats)
             except Exception as exc:  # a query blocked on this map
@@ -68,7 +73,7 @@ def main(argv=None) -> int:
                 continue
             imp = ratio = float("nan")
             if improved_astar is not None:
-                imp, _ = _median_times(lambda i: improved_astar(grid, s, t, **IMPROVED_OPTIONS), args.improved_repeats)
+                imp, _ = _median_times(lambda i: improved_astar(grid, s, t, **options[q]), args.improved_repeats)
                 ratio = aco_wall / imp
             p_aco = reported_value("table4", q, "aco", "seconds")
             p_imp = reported_value("table4", q, "improved", "seconds")

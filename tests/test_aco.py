@@ -295,8 +295,11 @@ def test_claims_signs_and_percentages_by_hand():
     from agvpaper.artefacts.nb06_aco import claims_frame
     from agvpaper.reported import reported_value
 
-    planners = pd.DataFrame(dict(map=["m"], query=["q2"], algorithm=["improved"], nodes=[3], length=[9.9], turns=[3]))
-    c = claims_frame(_fake_runs(), planners).set_index("metric")
+    planners = pd.DataFrame(dict(map=["m"], query=["q2"], variant=["table2"], moves=["8-connected A*"],
+                                 algorithm=["improved"], nodes=[3], length=[9.9], turns=[3]))
+    c = claims_frame(_fake_runs(), planners)
+    assert list(c.variant) == ["table2", "table2"]
+    c = c.set_index("metric")
     # length: 9.9 - 11 = -1.1, -10 % of the mean; per seed -1 % (vs 10) and -17.5 % (vs 12)
     assert c.loc["length", "change_vs_mean"] == pytest.approx(-1.1)
     assert c.loc["length", "pct_vs_mean"] == pytest.approx(-10.0)
@@ -306,3 +309,10 @@ def test_claims_signs_and_percentages_by_hand():
     # the paper's q2 claims are reductions: stored positive in reported.csv, negative here
     assert c.loc["length", "paper_change"] == -reported_value("text43", "q2", "improved_vs_aco", "length_reduction")
     assert c.loc["turns", "paper_pct"] == -reported_value("text43", "q2", "improved_vs_aco", "turn_reduction_pct")
+
+
+def test_map_queries():
+    from agvpaper.artefacts.nb06_aco import map_queries
+
+    assert map_queries("canonical_aco_20x20_top") == ("q1", "q2")
+    assert map_queries("paper_reconstructed_q2") == ("q2",)
