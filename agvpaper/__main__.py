@@ -43,17 +43,19 @@ def _cmd_plan(args) -> int:
     grid = read_movingai_map(path) if path.suffix == ".map" else read_map(path)
     opts = dict(connectivity=args.connectivity, corner_cutting=args.corner_cutting, heuristic=args.heuristic)
     start, goal = tuple(args.start), tuple(args.goal)
+    res = astar(grid, start, goal, **opts)
+    print(f"A* path     : {path_metrics(res.path)}  expanded={res.expanded}")
+    print("cells       : " + " ".join(f"({x},{y})" for x, y in res.path))
     if args.improved:
-        from .keypoints import improved_astar
+        from .keypoints import select_key_points
+        from .rotation import turn_instructions
 
-        res = improved_astar(grid, start, goal, **opts)
-        print(f"A* path     : {res.astar_metrics}")
-        print(f"key points  : {res.metrics}")
-        print("points      : " + " ".join(f"({x + 0.5:g},{y + 0.5:g})" for x, y in res.key_points))
-    else:
-        res = astar(grid, start, goal, **opts)
-        print(f"A* path     : {path_metrics(res.path)}  expanded={res.expanded}")
-        print("cells       : " + " ".join(f"({x},{y})" for x, y in res.path))
+        keys = select_key_points(grid, res.path, line_of_sight=args.line_of_sight, mode=args.mode)
+        centres = [(x + 0.5, y + 0.5) for x, y in keys]
+        print(f"key points  : {path_metrics(keys)}  (line of sight {args.line_of_sight!r}, loop {args.mode!r})")
+        print("centres     : " + " ".join(f"({px:g},{py:g})" for px, py in centres))
+        for t in turn_instructions(centres, y_up=grid.y_up):
+            print(f"turn at ({t.point[0]:g},{t.point[1]:g}): {t.angle_deg:.1f} deg {t.direction}")
     return 0
 
 
@@ -72,7 +74,11 @@ def _parser() -> argparse.ArgumentParser:
     q.add_argument("--connectivity", type=int, default=8, choices=(4, 8))
     q.add_argument("--corner-cutting", action="store_true")
     q.add_argument("--heuristic", default="euclidean", choices=("euclidean", "octile", "manhattan", "zero"))
-    q.add_argument("--improved", action="store_true", help="also run key-point selection (improved A*)")
+    q.add_argument("--improved", action="store_true", help="also run key-point selection (improved A*) and print the turns")
+    q.add_argument("--line-of-sight", default="safe", choices=("safe", "paper"),
+                   help="obstacle test of key-point selection: 'safe' (default) or the paper's diagonal test")
+    q.add_argument("--mode", default="complete", choices=("complete", "paper"),
+                   help="key-point loop: 'complete' (default) or the paper's Fig. 7 loop as printed")
     q.set_defaults(func=_cmd_plan)
     return p
 

@@ -540,8 +540,8 @@ def line_of_sight(grid: GridMap, a_cell, c_cell, mode: str = "safe") -> bool:
     """
     _check_grid(grid)
     code = check_line_of_sight_mode(mode)
-    a = _check_in_bounds(grid, a_cell, "a_cell")
-    c = _check_in_bounds(grid, c_cell, "c_cell")
+    a = _check_in_bounds(grid, a_cell, "segment start")
+    c = _check_in_bounds(grid, c_cell, "segment end")
     return not bool(_segment_blocked(grid.blocked, a[0], a[1], c[0], c[1], code))
 
 
@@ -565,8 +565,8 @@ def blocking_cells(grid: GridMap, a_cell, c_cell, mode: str = "safe") -> list[tu
     """
     _check_grid(grid)
     code = check_line_of_sight_mode(mode)
-    a = _check_in_bounds(grid, a_cell, "a_cell")
-    c = _check_in_bounds(grid, c_cell, "c_cell")
+    a = _check_in_bounds(grid, a_cell, "segment start")
+    c = _check_in_bounds(grid, c_cell, "segment end")
     x_lo, x_hi = min(a[0], c[0]), max(a[0], c[0])
     y_lo, y_hi = min(a[1], c[1]), max(a[1], c[1])
     sub = grid.blocked[y_lo : y_hi + 1, x_lo : x_hi + 1]
@@ -625,8 +625,8 @@ def obstacle_corners_on_segment(grid: GridMap, a_cell, c_cell) -> list[tuple[tup
     import math
 
     _check_grid(grid)
-    a = _check_in_bounds(grid, a_cell, "a_cell")
-    c = _check_in_bounds(grid, c_cell, "c_cell")
+    a = _check_in_bounds(grid, a_cell, "segment start")
+    c = _check_in_bounds(grid, c_cell, "segment end")
     X0, Y0 = 2 * a[0] + 1, 2 * a[1] + 1
     dX, dY = 2 * (c[0] - a[0]), 2 * (c[1] - a[1])
     n = math.gcd(abs(dX), abs(dY))

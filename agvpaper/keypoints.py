@@ -271,7 +271,9 @@ def select_key_points(grid: GridMap, path, *, line_of_sight: str = "safe", mode:
         The occupancy grid.
     path : sequence of (x, y)
         Free, in-bounds cells from start to end (usually an A* path). Consecutive cells need
-        not be adjacent.
+        not be adjacent. Collinearity is a zero cross product, as the paper's equal slopes: a
+        point where the path turns back on itself (or repeats a point) counts as collinear
+        and is deleted, which changes the polyline. A* paths never do this.
     line_of_sight : {"safe", "paper"}
         The obstacle test of step 4 (:func:`agvpaper.geometry.line_of_sight`). ``"safe"``
         (default) refuses a segment that touches an obstacle's closed square, corners
@@ -281,7 +283,8 @@ def select_key_points(grid: GridMap, path, *, line_of_sight: str = "safe", mode:
         ``"paper"``: the Fig. 7 loop exactly (it can leave three consecutive collinear key
         points). ``"complete"`` (default): the same loop followed by a final pass deleting
         every point collinear with its neighbours, so only the start, the end and the
-        inflections remain; the polyline is the same as with ``"paper"``.
+        inflections remain; for a path that never turns back, the polyline is the same as with
+        ``"paper"``.
 
     Returns
     -------

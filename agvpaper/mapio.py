@@ -2,8 +2,8 @@
 
 Project text maps (``data/maps/*.txt``)
 ---------------------------------------
-One text row per grid row, either as ``0``/``1`` separated by spaces (1 = obstacle) or as
-``.``/``#`` characters (``#`` = obstacle). Lines starting with ``#`` followed by a space, or a
+One text row per grid row, either as ``0``/``1`` (1 = obstacle; separated by spaces, or
+compact as in ``0010``) or as ``.``/``#`` characters (``#`` = obstacle). Lines starting with ``#`` followed by a space, or a
 lone ``#``, are comments (a ``.``/``#`` row never contains a space). One comment line must state
 which way the rows run, because a file has no y axis of its own::
 
@@ -38,7 +38,7 @@ from pathlib import Path
 import numpy as np
 
 from .atomic import write_text_atomic
-from .errors import MapFormatError
+from .errors import InvalidQueryError, MapFormatError
 from .grid import Cell, GridMap
 
 __all__ = [
@@ -53,7 +53,10 @@ _DIRECTIVE = re.compile(r"^#\s*first-row\s*:\s*(\S+)\s*$", re.IGNORECASE)
 
 
 def _read_lines(path) -> list[str]:
-    path = Path(path)
+    try:
+        path = Path(path)
+    except TypeError:
+        raise MapFormatError(f"a map path must be a string or path-like, got {type(path).__name__}") from None
     try:
         raw = path.read_bytes()
     except FileNotFoundError:
@@ -88,8 +91,8 @@ def read_map(path, *, name: str | None = None) -> GridMap:
         Missing or unknown ``first-row`` line, ragged rows, unknown characters, empty map;
         the message names the file and the line.
     """
-    path = Path(path)
     lines = _read_lines(path)
+    path = Path(path)
     first_row = None
     rows: list[tuple[int, list[bool]]] = []
     width = None
@@ -102,12 +105,14 @@ def read_map(path, *, name: str | None = None) -> GridMap:
             value = m.group(1).lower()
             if value not in ("top", "bottom"):
                 raise MapFormatError(f"{path}:{lineno}: first-row must be 'top' or 'bottom', got {m.group(1)!r}")
+            if first_row is not None and first_row != value:
+                raise MapFormatError(f"{path}:{lineno}: first-row {value!r} contradicts an earlier 'first-row: {first_row}'")
             first_row = value
             continue
         if s == "#" or s.startswith("# ") or s.startswith("#\t"):
             continue
         if " " in s or "\t" in s or set(s) <= {"0", "1"}:
-            tokens = s.split()
+            tokens = s.split() if (" " in s or "\t" in s) else list(s)  # "0 1 0" or compact "010"
             bad = [t for t in tokens if t not in ("0", "1")]
             if bad:
                 raise MapFormatError(f"{path}:{lineno}: unknown cell value {bad[0]!r} (expected 0 or 1)")
@@ -135,15 +140,18 @@ def read_map(path, *, name: str | None = None) -> GridMap:
 
 
 def write_map(grid: GridMap, path, *, comments: list[str] | tuple[str, ...] = (), style: str = "01") -> None:
-    """Write ``grid`` as a project text map, top row first (``# first-row: top``), atomically.
+    """Write ``grid`` as a project text map, atomically, rows in the order the map is drawn.
 
+    A y-up map is written top row first (``# first-row: top``); a y-down map (Moving AI) is
+    written row 0 first (``# first-row: bottom``), so every cell keeps its ``(x, y)``. Reading
+    the file back gives the same ``blocked`` array (with ``y_up=True``, as every project map).
     ``style`` is ``"01"`` (space-separated 0/1) or ``"chars"`` (``.``/``#``).
     """
     if style not in ("01", "chars"):
-        raise ValueError(f"style must be '01' or 'chars', got {style!r}")
+        raise InvalidQueryError(f"style must be '01' or 'chars', got {style!r}")
     out = [f"# {c}" if c else "#" for c in comments]
-    out.append("# first-row: top")
-    for row in grid.blocked[::-1]:
+    out.append("# first-row: top" if grid.y_up else "# first-row: bottom")
+    for row in (grid.blocked[::-1] if grid.y_up else grid.blocked):
         if style == "01":
             out.append(" ".join("1" if b else "0" for b in row))
         else:

@@ -59,6 +59,14 @@ __all__ = [
     "search",
     "segment_multisets",
     "min_length_bound",
+    "shortest_path_dag",
+    "turn_range_of_shortest_paths",
+    "shortest_paths",
+    "keypoint_range_of_shortest_paths",
+    "key_point_polylines",
+    "polyline_distance",
+    "bend_seed_layout",
+    "targeted_search",
 ]
 
 MAP_SIZE = 20
@@ -472,6 +480,185 @@ def _neighbours(rects: tuple[Rect, ...], size: int, max_side: int, n_range, prot
 
 
 # ------------------------------------------------------------------------------------------------
+# the targeted search: steer the annealing towards one exact key-point polyline
+# ------------------------------------------------------------------------------------------------
+def key_point_polylines(query: str, targets=None) -> list[tuple[tuple[int, int], ...]]:
+    """Every key-point polyline (cells, start to goal) with the paper's improved-A* node count,
+    turn count and length (to 3 decimals) for ``query``: the orderings of the monotone
+    segment multisets of :func:`segment_multisets` in which no two consecutive segments are
+    parallel (the paper's turns are its nodes - 2, so every interior key point is a turn).
+    Sorted.
+
+    Examples
+    --------
+    >>> P = key_point_polylines("q1")
+    >>> len(P) > 0 and all(len(p) == 5 and p[0] == (4, 4) and p[-1] == (18, 19) for p in P)
+    True
+    """
+    import itertools
+
+    (sx, sy), (gx, gy) = query_cells()[query]
+    tg = (paper_targets((query,)) if targets is None else targets)[query]["improved"]
+    n_seg = int(tg["nodes"]) - 1
+    if int(tg["turns"]) != n_seg - 1:
+        raise InvalidQueryError(f"{query}: key_point_polylines assumes turns = nodes - 2")
+    out = set()
+    for vecs, _ in segment_multisets((gx - sx, gy - sy), tg["length"], n_seg):
+        for perm in set(itertools.permutations(vecs)):
+            if any(a[0] * b[1] - a[1] * b[0] == 0 for a, b in zip(perm[:-1], perm[1:])):
+                continue
+            pts = [(sx, sy)]
+            for a, b in perm:
+                pts.append((pts[-1][0] + a, pts[-1][1] + b))
+            out.add(tuple(pts))
+    return sorted(out)
+
+
+def _cheb(a, b) -> int:
+    return max(abs(a[0] - b[0]), abs(a[1] - b[1]))
+
+
+def polyline_distance(measured: Mapping[str, Mapping | None], polylines: Mapping[str, Sequence]) -> float:
+    """How far the improved-A* results are from the wanted key-point polylines: for each query,
+    the Chebyshev distance from every wanted interior key point to the nearest of ours and
+    from each of ours to the nearest wanted one, plus 1 for every wanted key point that the A*
+    path misses. 0 when our key points are exactly the polyline's.
+
+    Examples
+    --------
+    >>> from agvpaper import GridMap
+    >>> g = GridMap.empty(3, 3)
+    >>> ev = {"q": {"result": __import__("agvpaper").keypoints.improved_astar(g, (0, 0), (2, 2))}}
+    >>> polyline_distance(ev, {"q": [(0, 0), (2, 2)]}), polyline_distance(ev, {"q": [(0, 0), (2, 1), (2, 2)]})
+    (0.0, 2.0)
+    """
+    total = 0.0
+    for q, T in polylines.items():
+        r = measured.get(q)
+        if r is None:
+            total += NO_PATH_PENALTY
+            continue
+        K = r["result"].key_points
+        on_path = set(r["result"].astar_path)
+        for t in T[1:-1]:
+            total += min(_cheb(t, k) for k in K) + (0 if tuple(t) in on_path else 1)
+        for k in K[1:-1]:
+            total += min(_cheb(t, k) for t in T)
+    return float(total)
+
+
+def bend_seed_layout(polylines: Iterable[Sequence], protected: Iterable[Sequence[int]] = (),
+                     size: int = MAP_SIZE) -> tuple[Rect, ...]:
+    """A 1x1 obstacle on the inner side of every bend of the polylines, next to the key point:
+    the obstacle that stops the Fig. 7 loop there (the segment from the previous key point to
+    any later cell would cut through it). Obstacles that would break :func:`layout_ok` (or
+    cover a polyline point) are left out.
+
+    >>> bend_seed_layout([[(0, 0), (4, 0), (4, 4)]])
+    ((3, 1, 1, 1),)
+    """
+    polylines = [list(map(tuple, T)) for T in polylines]
+    keep = list(protected) + [p for T in polylines for p in T]
+    rects: list[Rect] = []
+    for T in polylines:
+        for a, k, b in zip(T[:-2], T[1:-1], T[2:]):
+            u = (k[0] - a[0], k[1] - a[1])
+            v = (b[0] - k[0], b[1] - k[1])
+            nu, nv = math.hypot(*u), math.hypot(*v)
+            w = (v[0] / nv - u[0] / nu, v[1] / nv - u[1] / nu)
+            off = tuple(0 if abs(c) < 1e-9 else (1 if c > 0 else -1) for c in w)
+            r = (k[0] + off[0], k[1] + off[1], 1, 1)
+            if layout_ok(rects + [r], keep, size):
+                rects.append(r)
+    return tuple(sorted(rects))
+
+
+def targeted_search(polylines: Mapping[str, Sequence], *, seed: int = 0, restarts: int = 3, steps: int = 3000,
+                    weight: float = 0.2, t_start: float = 1.0, t_end: float = 0.02, n_rects: tuple[int, int] = (3, 14),
+                    max_side: int = 8, variants: Mapping[str, QueryVariant] | None = None, targets=None,
+                    size: int = MAP_SIZE) -> SearchResult:
+    """Simulated annealing steered towards chosen exact key-point polylines.
+
+    The energy is :func:`objective` + ``weight`` * :func:`polyline_distance`; the search stops
+    as soon as the objective alone is 0 (any exact map will do, on the wanted polyline or
+    not). Every run starts from :func:`bend_seed_layout` of the polylines (runs after the first
+    shake it by 1-5 random moves), so the map is built around the polyline's inflections.
+
+    Parameters
+    ----------
+    polylines : {query: sequence of cells}
+        The wanted key points per query (e.g. one of :func:`key_point_polylines`); the keys
+        are the queries the map must serve.
+    seed, restarts, steps, t_start, t_end, n_rects, max_side, variants, targets
+        As for :func:`search`.
+    weight : float
+        Weight of the polyline distance against the objective.
+
+    Returns
+    -------
+    SearchResult
+        The layout with the least objective (then the least polyline distance) seen.
+
+    Examples
+    --------
+    >>> P = key_point_polylines("q2")[0]
+    >>> r = targeted_search({"q2": P}, seed=0, restarts=1, steps=20)
+    >>> r == targeted_search({"q2": P}, seed=0, restarts=1, steps=20)
+    True
+    """
+    queries = tuple(polylines)
+    targets = paper_targets(queries) if targets is None else targets
+    variants = VARIANTS if variants is None else variants
+    if restarts < 1 or steps < 0:
+        raise InvalidQueryError(f"restarts must be >= 1 and steps >= 0, got {restarts}, {steps}")
+    rng = np.random.default_rng(seed)
+    qcells = query_cells()
+    protected = _protected_cells(qcells)
+    cache: dict = {}
+
+    def energy(rects):
+        hit = cache.get(rects)
+        if hit is None:
+            ev = evaluate(layout_grid(rects, size), queries, variants, qcells)
+            terms = objective_terms(ev, targets)
+            obj = float(sum(terms.values()))
+            dist = polyline_distance(ev, polylines)
+            hit = (obj + weight * dist, obj, dist, terms)
+            cache[rects] = hit
+        return hit
+
+    base = bend_seed_layout(polylines.values(), protected, size)
+    best_key, best_rects = (math.inf, math.inf), base
+    runs = 0
+    for run in range(restarts):
+        runs += 1
+        cur = base
+        if run > 0:
+            for _ in range(int(rng.integers(1, 6))):
+                cand = _mutate(rng, cur, size, max_side, n_rects, protected)
+                cur = cand if cand is not None else cur
+        e, obj, dist, _ = energy(cur)
+        for k in range(steps):
+            if (obj, dist) < best_key:
+                best_key, best_rects = (obj, dist), cur
+            if best_key[0] == 0.0:
+                break
+            T = t_start * (t_end / t_start) ** (k / max(steps - 1, 1))
+            cand = _mutate(rng, cur, size, max_side, n_rects, protected)
+            if cand is None:
+                continue
+            ec, oc, dc, _ = energy(cand)
+            if ec <= e or rng.random() < math.exp(-(ec - e) / T):
+                cur, e, obj, dist = cand, ec, oc, dc
+        if (obj, dist) < best_key:
+            best_key, best_rects = (obj, dist), cur
+        if best_key[0] == 0.0:
+            break
+    _, obj, _, terms = energy(best_rects)
+    return SearchResult(tuple(best_rects), layout_grid(best_rects, size), obj, terms, queries, int(seed), len(cache), runs)
+
+
+# ------------------------------------------------------------------------------------------------
 # bounds
 # ------------------------------------------------------------------------------------------------
 def min_length_bound(nodes: int) -> int:
@@ -539,24 +726,290 @@ def segment_multisets(displacement: Sequence[int], length: float, n_segments: in
 
 
 # ------------------------------------------------------------------------------------------------
+# all shortest paths: the DAG, the exact turn range, enumeration
+# ------------------------------------------------------------------------------------------------
+_DAG_OPTIONS = ("connectivity", "corner_cutting", "heuristic", "tie_break", "directions")
+
+
+def _check_dag_options(options) -> tuple[int, bool]:
+    bad = sorted(set(options) - set(_DAG_OPTIONS))
+    if bad:
+        raise InvalidQueryError(f"unknown A* option(s) {', '.join(bad)}; expected some of {', '.join(_DAG_OPTIONS)}")
+    conn = options.get("connectivity", 8)
+    if conn not in (4, 8):
+        raise InvalidQueryError(f"connectivity must be 4 or 8, got {conn!r}")
+    return int(conn), bool(options.get("corner_cutting", False))
+
+
+def _grid_moves(grid: GridMap, connectivity: int, corner_cutting: bool):
+    """Every allowed move ``(u, v, k, cost)`` of :func:`agvpaper.astar`'s graph (cells as flat
+    indices ``y * W + x``, ``k`` the index of the move in :data:`agvpaper.astar.DIRECTIONS`)."""
+    from .astar import DIRECTIONS
+
+    b = grid.blocked
+    H, W = b.shape
+    moves = []
+    dirs = DIRECTIONS if connectivity == 8 else DIRECTIONS[:4]
+    for y in range(H):
+        for x in range(W):
+            if b[y, x]:
+                continue
+            for k, (dx, dy) in enumerate(dirs):
+                vx, vy = x + dx, y + dy
+                if not (0 <= vx < W and 0 <= vy < H) or b[vy, vx]:
+                    continue
+                diag = dx != 0 and dy != 0
+                if diag and not corner_cutting and (b[y, vx] or b[vy, x]):
+                    continue
+                moves.append((y * W + x, vy * W + vx, k, math.sqrt(2.0) if diag else 1.0))
+    return moves
+
+
+def shortest_path_dag(grid: GridMap, start, goal, **astar_options):
+    """The DAG of all shortest paths from ``start`` to ``goal`` in A*'s graph.
+
+    A move ``u -> v`` of cost ``c`` lies on a shortest path iff
+    ``d_s(u) + c + d_t(v) == d_s(goal)`` (to 1e-9), where ``d_s`` and ``d_t`` are the exact
+    (Dijkstra, :func:`scipy.sparse.csgraph.dijkstra`) distances from the start and to the goal.
+
+    Parameters
+    ----------
+    grid : GridMap
+    start, goal : (x, y)
+        Free cells.
+    **astar_options
+        ``connectivity`` (8) and ``corner_cutting`` (False) as for :func:`agvpaper.astar`
+        define the graph; ``heuristic``, ``tie_break`` and ``directions`` are accepted and
+        ignored (they only pick one of the paths).
+
+    Returns
+    -------
+    (dict, float)
+        ``{cell: [(next cell, move index), ...]}`` for the cells on some shortest path (the
+        goal maps to ``[]``), and the shortest length.
+
+    Raises
+    ------
+    InvalidQueryError
+        Bad cells or options.
+    NoPathError
+        If the goal cannot be reached.
+
+    Examples
+    --------
+    >>> dag, d = shortest_path_dag(GridMap.empty(3, 2), (0, 0), (2, 1))
+    >>> round(d, 6), sorted(dag[(0, 0)])
+    (2.414214, [((1, 0), 0), ((1, 1), 4)])
+    """
+    from scipy.sparse import csr_matrix
+    from scipy.sparse.csgraph import dijkstra
+
+    from .grid import as_cell
+
+    conn, cc = _check_dag_options(astar_options)
+    if not isinstance(grid, GridMap):
+        raise InvalidQueryError(f"grid must be a GridMap, got {type(grid).__name__}")
+    s, t = as_cell(start, "start"), as_cell(goal, "goal")
+    for name, c in (("start", s), ("goal", t)):
+        if not grid.in_bounds(c):
+            raise InvalidQueryError(f"{name} {c} is off the map")
+        if grid.is_blocked(c):
+            raise InvalidQueryError(f"{name} {c} is on an obstacle")
+    H, W = grid.blocked.shape
+    moves = _grid_moves(grid, conn, cc)
+    n = H * W
+    si, ti = s[1] * W + s[0], t[1] * W + t[0]
+    if moves:
+        u, v, _k, c = (np.array(col) for col in zip(*moves))
+        m = csr_matrix((c, (u, v)), shape=(n, n))
+        ds = dijkstra(m, indices=si)
+        dt = dijkstra(m.T.tocsr(), indices=ti)  # distances to the goal
+    else:
+        ds = np.full(n, np.inf)
+        dt = np.full(n, np.inf)
+        ds[si] = dt[ti] = 0.0
+    D = float(ds[ti])
+    if not math.isfinite(D):
+        raise NoPathError(f"no path from {s} to {t}")
+    dag: dict = {t: []}
+    for uu, vv, k, c in moves:
+        if abs(ds[uu] + c + dt[vv] - D) <= 1e-9:
+            dag.setdefault((uu % W, uu // W), []).append(((vv % W, vv // W), k))
+    if s == t:
+        dag = {t: []}
+    return dag, D
+
+
+def turn_range_of_shortest_paths(grid: GridMap, start, goal, **astar_options) -> tuple[int, int, int]:
+    """The least and the most turns over *all* shortest paths, and how many there are.
+
+    Exact: a dynamic programme over the DAG of :func:`shortest_path_dag` whose state is a
+    cell and the move that entered it; a turn is a change of move (as in
+    :func:`agvpaper.metrics.path_metrics`). No tie-break or child order of any optimal A* can
+    return a path outside this range.
+
+    Returns
+    -------
+    (min_turns, max_turns, n_paths)
+
+    Examples
+    --------
+    >>> turn_range_of_shortest_paths(GridMap.empty(3, 3), (0, 0), (2, 2), connectivity=4)
+    (1, 3, 6)
+    """
+    dag, _ = shortest_path_dag(grid, start, goal, **astar_options)
+    from .grid import as_cell
+
+    s, t = as_cell(start, "start"), as_cell(goal, "goal")
+    if s == t:
+        return 0, 0, 1
+    # topological order: the DAG's cells sorted by their distance from the start (costs > 0)
+    indeg: dict = {c: 0 for c in dag}
+    for c, outs in dag.items():
+        for v, _k in outs:
+            indeg[v] = indeg.get(v, 0) + 1
+    order, stack = [], [s]
+    while stack:
+        c = stack.pop()
+        order.append(c)
+        for v, _k in dag.get(c, []):
+            indeg[v] -= 1
+            if indeg[v] == 0:
+                stack.append(v)
+    state: dict = {(s, -1): (0, 0, 1)}  # (cell, entering move) -> (min, max, count)
+    for c in order:
+        here = [(k, val) for (cc, k), val in state.items() if cc == c]
+        for v, k in dag.get(c, []):
+            for kin, (lo, hi, cnt) in here:
+                add = 0 if kin in (-1, k) else 1
+                key = (v, k)
+                old = state.get(key)
+                if old is None:
+                    state[key] = (lo + add, hi + add, cnt)
+                else:
+                    state[key] = (min(old[0], lo + add), max(old[1], hi + add), old[2] + cnt)
+    ends = [val for (cc, _k), val in state.items() if cc == t]
+    return min(e[0] for e in ends), max(e[1] for e in ends), sum(e[2] for e in ends)
+
+
+def shortest_paths(grid: GridMap, start, goal, *, limit: int | None = None, **astar_options):
+    """Every shortest path from ``start`` to ``goal`` (lists of cells), depth first along the
+    DAG of :func:`shortest_path_dag` in move order; at most ``limit`` of them.
+
+    Examples
+    --------
+    >>> list(shortest_paths(GridMap.empty(2, 2), (0, 0), (1, 1), connectivity=4))
+    [[(0, 0), (1, 0), (1, 1)], [(0, 0), (0, 1), (1, 1)]]
+    """
+    dag, _ = shortest_path_dag(grid, start, goal, **astar_options)
+    from .grid import as_cell
+
+    s, t = as_cell(start, "start"), as_cell(goal, "goal")
+    count = 0
+    path = [s]
+
+    def rec(c):
+        nonlocal count
+        if limit is not None and count >= limit:
+            return
+        if c == t:
+            count += 1
+            yield list(path)
+            return
+        for v, _k in sorted(dag.get(c, []), key=lambda e: e[1]):
+            path.append(v)
+            yield from rec(v)
+            path.pop()
+
+    yield from rec(s)
+
+
+def keypoint_range_of_shortest_paths(grid: GridMap, start, goal, *, line_of_sight: str = "paper",
+                                     mode: str = "paper", limit: int = 2_000_000, **astar_options):
+    """Key-point selection run on *every* shortest path: the range of what an improved A* with
+    any optimal A* (any tie-break, any child order) could report.
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per distinct ``(astar_turns, nodes, length, turns)`` outcome with the number of
+        shortest paths that give it (``length`` rounded to 9 decimals).
+
+    Raises
+    ------
+    InvalidQueryError
+        If there are more than ``limit`` shortest paths (use
+        :func:`turn_range_of_shortest_paths` to count them first).
+
+    Examples
+    --------
+    >>> df = keypoint_range_of_shortest_paths(GridMap.empty(3, 3), (0, 0), (2, 2), connectivity=4)
+    >>> df["astar_turns"].tolist(), df["paths"].tolist(), set(df["nodes"]), set(df["turns"])
+    ([1, 2, 3], [2, 2, 2], {2}, {0})
+    """
+    import pandas as pd
+
+    from .keypoints import select_key_points
+    from .metrics import path_metrics
+
+    _lo, _hi, n = turn_range_of_shortest_paths(grid, start, goal, **astar_options)
+    if n > limit:
+        raise InvalidQueryError(f"{n} shortest paths, more than limit={limit}")
+    counts: dict = {}
+    for p in shortest_paths(grid, start, goal, **astar_options):
+        am = path_metrics(p)
+        km = path_metrics(select_key_points(grid, p, line_of_sight=line_of_sight, mode=mode))
+        key = (am.turns, km.nodes, round(km.length, 9), km.turns)
+        counts[key] = counts.get(key, 0) + 1
+    rows = [dict(astar_turns=a, nodes=nn, length=ln, turns=tt, paths=c) for (a, nn, ln, tt), c in sorted(counts.items())]
+    return pd.DataFrame(rows, columns=["astar_turns", "nodes", "length", "turns", "paths"])
+
+
+# ------------------------------------------------------------------------------------------------
 # the committed reconstruction: maps in data/maps, objective terms in data/results
 # ------------------------------------------------------------------------------------------------
 @dataclass(frozen=True)
 class ReconstructionPlan:
-    """One map to reconstruct: its file stem, the queries it must serve and the search budget."""
+    """One map to reconstruct: its file stem, the queries it must serve and the search budget.
+
+    With ``polylines`` (``((query, key-point cells), ...)``) the map is found by
+    :func:`targeted_search` steered towards those exact key-point polylines (``weight``);
+    without, by the plain :func:`search`.
+    """
 
     stem: str
     queries: tuple[str, ...]
     seed: int
     restarts: int
     steps: int
+    polylines: tuple = ()
+    weight: float = 0.2
 
+    def run(self) -> SearchResult:
+        if self.polylines:
+            return targeted_search(dict(self.polylines), seed=self.seed, restarts=self.restarts, steps=self.steps,
+                                   weight=self.weight)
+        return search(self.queries, seed=self.seed, restarts=self.restarts, steps=self.steps)
+
+    def describe(self) -> str:
+        if self.polylines:
+            return ("agvpaper.reconstruct.targeted_search (simulated annealing over non-touching obstacle rectangles, "
+                    "seeded with an obstacle inside every bend of, and steered towards, the exact key-point polyline "
+                    + "; ".join(f"{q}: " + "-".join(f"({x},{y})" for x, y in pl) for q, pl in self.polylines)
+                    + f", weight {self.weight})")
+        return "agvpaper.reconstruct.search (simulated annealing over non-touching obstacle rectangles)"
+
+
+#: The polyline the q2 map is steered towards: one of :func:`key_point_polylines` ("q2"),
+#: the one nearest (Chebyshev, point by point) to the key points of the plain search's best map.
+Q2_POLYLINE = ((12, 1), (11, 3), (11, 5), (8, 10), (7, 12), (6, 12), (4, 14), (0, 17))
 
 #: The maps written by :func:`reconstruct_paper_maps`: one per query (no single layout serving
-#: both was found); each seed is the best of seeds 1, 3, 4, 5 tried with this budget.
+#: both was found).
 PLANS: tuple[ReconstructionPlan, ...] = (
     ReconstructionPlan("paper_reconstructed_q1", ("q1",), seed=3, restarts=30, steps=5000),
-    ReconstructionPlan("paper_reconstructed_q2", ("q2",), seed=1, restarts=30, steps=5000),
+    ReconstructionPlan("paper_reconstructed_q2", ("q2",), seed=0, restarts=3, steps=3000,
+                       polylines=(("q2", Q2_POLYLINE),)),
 )
 #: The CSV (in ``data/results/``) of the final objective terms of the committed maps.
 OBJECTIVE_TABLE = "reconstruction-objective"
@@ -588,10 +1041,11 @@ def terms_frame(stem: str, grid: GridMap, queries: Sequence[str], variants=None)
 
 
 def reconstruct_paper_maps(plans: Sequence[ReconstructionPlan] = PLANS, *, write: bool = True):
-    """Run :func:`search` for every plan, write each map to ``data/maps/<stem>.txt`` and the
-    objective terms to ``data/results/reconstruction-objective.csv``; return the results.
+    """Run every plan (:meth:`ReconstructionPlan.run`), write each map to
+    ``data/maps/<stem>.txt`` (seed, budget and runtime in its header) and the objective terms
+    to ``data/results/reconstruction-objective.csv``; return ``[(plan, SearchResult, seconds)]``.
 
-    This is the slow step (minutes); ``python -m agvpaper reproduce --rerun`` calls it.
+    This is the slow step (about a minute); ``python -m agvpaper reproduce --rerun`` calls it.
     """
     import time
 
@@ -603,20 +1057,24 @@ def reconstruct_paper_maps(plans: Sequence[ReconstructionPlan] = PLANS, *, write
     results, frames = [], []
     for p in plans:
         t0 = time.perf_counter()
-        r = search(p.queries, seed=p.seed, restarts=p.restarts, steps=p.steps)
+        r = p.run()
         secs = time.perf_counter() - t0
         results.append((p, r, secs))
         if write:
             comments = [
                 f"Reconstruction of the paper's unpublished 20x20 map (Figs. 11-12) for {', '.join(p.queries)},",
-                "found by agvpaper.reconstruct.search (simulated annealing over non-touching obstacle rectangles)",
+                f"found by {p.describe()}",
                 f"with seed={p.seed}, restarts={p.restarts}, steps={p.steps}: final objective {r.objective:.3f}",
-                f"after {r.evaluations} distinct layouts. Variants: "
+                f"after {r.evaluations} distinct layouts in {r.restarts} run(s), {secs:.1f} s. Variants: "
                 + "; ".join(f"{q}: {VARIANTS[q].describe()}" for q in p.queries) + ".",
                 "Rectangles (x, y, w, h): " + " ".join(f"({x},{y},{w},{h})" for x, y, w, h in r.rects),
             ]
             write_map(r.grid, reconstructed_map_path(p.stem), comments=comments)
-        frames.append(terms_frame(p.stem, r.grid, p.queries))
+        fr = terms_frame(p.stem, r.grid, p.queries)
+        fr["seed"], fr["restarts"], fr["steps"] = p.seed, p.restarts, p.steps
+        fr["evaluations"], fr["runs"], fr["runtime_s"] = r.evaluations, r.restarts, round(secs, 1)
+        fr["method"] = "targeted_search" if p.polylines else "search"
+        frames.append(fr)
     if write:
         save_table(pd.concat(frames, ignore_index=True), OBJECTIVE_TABLE)
     return results

@@ -370,8 +370,9 @@ def time_paper_queries(
     """Median wall time of improved A* and the ant colony on the paper's two queries (Table 4).
 
     Both are timed around the whole call: improved A* is :func:`agvpaper.astar` plus key-point
-    selection (``improved_options``, default ``line_of_sight="paper"`` as in the reproduction
-    of the paper's tables); the ant colony runs with the paper's parameters (50 ants, 100
+    selection (``improved_options``; by default the per-query variant of the Table 2
+    reproduction, :data:`agvpaper.reconstruct.VARIANTS`, so the timed paths are the ones notebook
+    05 reports); the ant colony runs with the paper's parameters (50 ants, 100
     iterations, the canonical program's defaults plus ``aco_options``) and one seed per repeat
     (0, 1, ...). The first call of each is a warm-up (numba compilation) and is not counted.
 
@@ -389,14 +390,20 @@ def time_paper_queries(
     from .reported import queries
 
     maps = table4_maps() if maps is None else maps
-    iopt = {"line_of_sight": "paper"} if improved_options is None else dict(improved_options)
+    from .reconstruct import VARIANTS
+
+    per_query = {q: dict(line_of_sight=v.line_of_sight, mode=v.mode, **v.astar_options()) for q, v in VARIANTS.items()}
+    if improved_options is not None:
+        per_query = {q: dict(improved_options) for q in per_query}
     aopt = {} if aco_options is None else dict(aco_options)
     qs = queries()
-    improved_astar(GridMap.empty(3, 3), (0, 0), (2, 2), **iopt)
+    for opts in per_query.values():
+        improved_astar(GridMap.empty(3, 3), (0, 0), (2, 2), **opts)
     aco(GridMap.empty(4, 4), (0, 0), (3, 3), ants=2, iterations=2, seed=0, **aopt)
     rows = []
     for mname, grid in maps.items():
         for qname, (s, g) in qs.items():
+            iopt = per_query[qname]
             try:
                 t, res = median_time(lambda: improved_astar(grid, s, g, **iopt), improved_repeats)
                 rows.append(dict(map=mname, query=qname, algorithm="improved", found=1.0, length=res.metrics.length,

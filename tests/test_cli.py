@@ -46,3 +46,12 @@ def test_reproduce_list_names_every_artefact(capsys):
     out = capsys.readouterr().out
     for art in all_artefacts():
         assert art.name in out
+
+
+def test_plan_improved_prints_key_points_and_turns(capsys):
+    argv = ["plan", str(maps_dir() / "canonical_aco_20x20_bottom.txt"), "--start", "12", "1", "--goal", "0", "17",
+            "--corner-cutting", "--improved", "--line-of-sight", "paper", "--mode", "paper"]
+    assert main(argv) == 0
+    out = capsys.readouterr().out
+    assert "key points" in out and "'paper'" in out and "centres     : (12.5,1.5)" in out
+    assert out.count("turn at") == int(out.split("key points  : ")[1].split("turns=")[1].split(")")[0])

@@ -123,3 +123,22 @@ def test_committed_maps_read():
     # MATLAB cell (i=1, j=7) is an obstacle: our (6, 19) in "top", (6, 0) in "bottom"
     assert top.is_blocked((6, 19)) and bottom.is_blocked((6, 0))
     assert not top.is_blocked((0, 19))
+
+
+def test_compact_01_rows_and_conflicting_directives(tmp_path):
+    a = read_map(_w(tmp_path, "a.txt", "# first-row: top\n10\n00\n"))
+    assert a == read_map(_w(tmp_path, "b.txt", "# first-row: top\n1 0\n0 0\n"))
+    with pytest.raises(MapFormatError, match=r"c\.txt:2: first-row 'bottom' contradicts"):
+        read_map(_w(tmp_path, "c.txt", "# first-row: top\n# first-row: bottom\n10\n"))
+
+
+def test_read_map_rejects_non_path():
+    with pytest.raises(MapFormatError, match="path-like"):
+        read_map(5)
+
+
+def test_write_map_keeps_cells_of_a_y_down_map(tmp_path):
+    g = read_movingai_map(movingai_dir() / "maze-32-32-2.map")
+    write_map(g, tmp_path / "m.txt")
+    back = read_map(tmp_path / "m.txt")
+    assert np.array_equal(back.blocked, g.blocked) and back.y_up

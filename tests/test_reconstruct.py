@@ -141,3 +141,134 @@ def test_committed_maps_give_the_cached_metrics():
             ours = getattr(ev[r.query][r.algorithm], r.metric)
             assert ours == pytest.approx(r.ours, abs=1e-6)
             assert r.paper == paper_targets((r.query,))[r.query][r.algorithm][r.metric]
+
+
+# --- all shortest paths: DAG, exact turn range, key points over every path ---------------------
+from agvpaper import astar  # noqa: E402
+from agvpaper.metrics import path_metrics  # noqa: E402
+from agvpaper.reconstruct import (  # noqa: E402
+    bend_seed_layout,
+    key_point_polylines,
+    keypoint_range_of_shortest_paths,
+    polyline_distance,
+    shortest_path_dag,
+    shortest_paths,
+    targeted_search,
+    turn_range_of_shortest_paths,
+)
+from agvpaper.errors import NoPathError  # noqa: E402
+
+
+def _brute_force_shortest(grid, s, t, connectivity, corner_cutting):
+    """Every simple path from s to t by depth-first search over the grid's moves (no DAG),
+    kept when its length equals the least length found (to 1e-9)."""
+    b = grid.blocked
+    H, W = b.shape
+    moves = [(1, 0), (0, 1), (-1, 0), (0, -1)]
+    if connectivity == 8:
+        moves += [(1, 1), (-1, 1), (-1, -1), (1, -1)]
+    found = []
+
+    def rec(c, path, seen, cost):
+        if c == t:
+            found.append((cost, list(path)))
+            return
+        for dx, dy in moves:
+            v = (c[0] + dx, c[1] + dy)
+            if not (0 <= v[0] < W and 0 <= v[1] < H) or b[v[1], v[0]] or v in seen:
+                continue
+            if dx and dy and not corner_cutting and (b[c[1], v[0]] or b[v[1], c[0]]):
+                continue
+            seen.add(v)
+            path.append(v)
+            rec(v, path, seen, cost + (math.sqrt(2) if dx and dy else 1.0))
+            path.pop()
+            seen.discard(v)
+
+    rec(s, [s], {s}, 0.0)
+    best = min(c for c, _ in found)
+    return best, [p for c, p in found if abs(c - best) <= 1e-9]
+
+
+_tiny = st.lists(st.lists(st.integers(0, 1), min_size=4, max_size=4), min_size=3, max_size=3)
+
+
+@given(_tiny, st.sampled_from([(4, False), (8, False), (8, True)]))
+def test_turn_range_matches_brute_force_enumeration(rows, variant):
+    conn, cc = variant
+    rows = [list(r) for r in rows]
+    rows[0][0] = rows[-1][-1] = 0
+    g = GridMap(rows)
+    s, t = (0, 0), (3, 2)
+    try:
+        best, paths = _brute_force_shortest(g, s, t, conn, cc)
+    except ValueError:  # no path at all
+        with pytest.raises(NoPathError):
+            turn_range_of_shortest_paths(g, s, t, connectivity=conn, corner_cutting=cc)
+        return
+    turns = [path_metrics(p).turns for p in paths]
+    assert turn_range_of_shortest_paths(g, s, t, connectivity=conn, corner_cutting=cc) == (
+        min(turns), max(turns), len(paths))
+    enumerated = list(shortest_paths(g, s, t, connectivity=conn, corner_cutting=cc))
+    assert sorted(enumerated) == sorted(paths)
+    _dag, d = shortest_path_dag(g, s, t, connectivity=conn, corner_cutting=cc)
+    assert d == pytest.approx(best)
+    # A* (any tie-break) returns one of them
+    assert astar(g, s, t, connectivity=conn, corner_cutting=cc).path in paths
+
+
+def test_turn_range_by_hand():
+    # Open 3x3, 4-connected, (0,0) -> (2,2): C(4,2) = 6 staircases; RRUU has 1 turn, RURU 3.
+    assert turn_range_of_shortest_paths(GridMap.empty(3, 3), (0, 0), (2, 2), connectivity=4) == (1, 3, 6)
+    # 8-connected: the diagonal is the only shortest path, no turn.
+    assert turn_range_of_shortest_paths(GridMap.empty(3, 3), (0, 0), (2, 2)) == (0, 0, 1)
+    # A wall with one gap forces the path through it.
+    g = GridMap([[0, 0, 0], [1, 0, 1], [0, 0, 0]])
+    assert turn_range_of_shortest_paths(g, (0, 0), (0, 2), connectivity=4) == (2, 2, 1)
+
+
+def test_turn_range_rejects_unknown_options():
+    with pytest.raises(Exception, match="unknown A\\* option"):
+        turn_range_of_shortest_paths(GridMap.empty(2, 2), (0, 0), (1, 1), connectivty=4)
+
+
+def test_keypoint_range_counts_every_path():
+    g = GridMap.empty(4, 3)
+    df = keypoint_range_of_shortest_paths(g, (0, 0), (3, 2), connectivity=4)
+    assert df["paths"].sum() == turn_range_of_shortest_paths(g, (0, 0), (3, 2), connectivity=4)[2] == 10
+    # on an open map every staircase collapses to the straight segment (paper line of sight)
+    assert df["nodes"].tolist() == [2] * len(df)
+
+
+# --- targeted search helpers ---------------------------------------------------------------------
+def test_key_point_polylines_have_the_paper_metrics():
+    for q in ("q1", "q2"):
+        tg = paper_targets((q,))[q]["improved"]
+        polys = key_point_polylines(q)
+        assert polys
+        for p in polys[:50]:
+            m = path_metrics(p)
+            assert (m.nodes, round(m.length, 3), m.turns) == (tg["nodes"], tg["length"], tg["turns"])
+            assert (p[0], p[-1]) == query_cells()[q]
+
+
+def test_bend_seed_sits_inside_each_bend():
+    # right then up: the inner side of the bend at (4, 0) is up-left, cell (3, 1)
+    assert bend_seed_layout([[(0, 0), (4, 0), (4, 4)]]) == ((3, 1, 1, 1),)
+    # up then right: inner side down-right, cell (1, 3)
+    assert bend_seed_layout([[(0, 0), (0, 4), (4, 4)]]) == ((1, 3, 1, 1),)
+
+
+def test_targeted_search_is_deterministic_and_admissible():
+    P = key_point_polylines("q2")[0]
+    a = targeted_search({"q2": P}, seed=5, restarts=2, steps=30)
+    b = targeted_search({"q2": P}, seed=5, restarts=2, steps=30)
+    assert a == b
+    assert layout_ok(a.rects, [c for sg in query_cells().values() for c in sg])
+    assert a.objective == pytest.approx(sum(a.terms.values()))
+
+
+def test_polyline_distance_is_zero_on_own_key_points():
+    g = layout_grid([(8, 8, 3, 3)])
+    ev = evaluate(g, ("q2",))
+    assert polyline_distance(ev, {"q2": ev["q2"]["result"].key_points}) == 0.0

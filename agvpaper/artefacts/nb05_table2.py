@@ -33,6 +33,7 @@ __all__ = [
     "fig11_astar_vs_improved",
     "build_maps",
     "segments_frame",
+    "canonical_range_frame",
 ]
 
 #: The canonical map, in the orientation that gives the paper's A* row of q2 (first row at the
@@ -174,6 +175,50 @@ def segments_frame(save: bool = True):
     return df
 
 
+CANONICAL_RANGE_TABLE = "reconstruction-canonical-range"
+
+
+def canonical_range_frame(save: bool = True):
+    """What ANY optimal A* could report on the canonical map: for each query (with its
+    :data:`~agvpaper.reconstruct.VARIANTS` move set), the exact least and most turns over all
+    shortest paths (:func:`~agvpaper.reconstruct.turn_range_of_shortest_paths`) and the range of
+    the improved A* (paper line of sight and loop) run on every one of them
+    (:func:`~agvpaper.reconstruct.keypoint_range_of_shortest_paths`), beside the paper's numbers
+    and whether they are attainable (CSV ``reconstruction-canonical-range``; ~1 s)."""
+    import pandas as pd
+
+    from ..reconstruct import keypoint_range_of_shortest_paths, shortest_paths, turn_range_of_shortest_paths
+
+    canon = read_map(maps_dir() / f"{CANONICAL_MAP}.txt", name=CANONICAL_MAP)
+    targets = paper_targets(QUERIES)
+    cells = query_cells()
+    rows = []
+    for q in QUERIES:
+        v = VARIANTS[q]
+        opts = dict(connectivity=v.connectivity, corner_cutting=v.corner_cutting)
+        s, t = cells[q]
+        lo, hi, n = turn_range_of_shortest_paths(canon, s, t, **opts)
+        first = next(iter(shortest_paths(canon, s, t, **opts)))
+        kr = keypoint_range_of_shortest_paths(canon, s, t, line_of_sight=v.line_of_sight, mode=v.mode, **opts)
+        ta, ti = targets[q]["astar"], targets[q]["improved"]
+        exact = kr[(kr["nodes"] == ti["nodes"]) & (kr["length"].round(3) == ti["length"]) & (kr["turns"] == ti["turns"])]
+        rows.append(dict(
+            query=q, variant=f"{v.connectivity}-connected" + (", corner cutting" if v.connectivity == 8 and v.corner_cutting else ""),
+            shortest_paths=n, astar_nodes=len(first), paper_astar_nodes=ta["nodes"],
+            astar_turns_min=lo, astar_turns_max=hi, paper_astar_turns=ta["turns"],
+            paper_astar_turns_attainable=bool(lo <= ta["turns"] <= hi),
+            paths_with_paper_turns=int(kr.loc[kr["astar_turns"] == ta["turns"], "paths"].sum()),
+            improved_nodes_min=int(kr["nodes"].min()), improved_nodes_max=int(kr["nodes"].max()),
+            improved_length_min=float(kr["length"].min()), improved_length_max=float(kr["length"].max()),
+            improved_turns_min=int(kr["turns"].min()), improved_turns_max=int(kr["turns"].max()),
+            paper_improved=f"{int(ti['nodes'])} / {ti['length']:.3f} / {int(ti['turns'])}",
+            paper_improved_attainable=bool(int(exact["paths"].sum()) > 0)))
+    df = pd.DataFrame(rows)
+    if save:
+        save_table(df, CANONICAL_RANGE_TABLE, float_format="%.3f")
+    return df
+
+
 def build_maps():
     """Validate and load the committed reconstructed maps (the search is not rerun); return
     their paths and the objective CSV's."""
@@ -197,7 +242,9 @@ def _build_fig():
 def _build_table():
     table2_frame(save=True)
     claims_frame(save=True)
-    return [results_dir() / "table2-astar-vs-improved.csv", results_dir() / "table2-claims.csv"]
+    canonical_range_frame(save=True)
+    return [results_dir() / "table2-astar-vs-improved.csv", results_dir() / "table2-claims.csv",
+            results_dir() / f"{CANONICAL_RANGE_TABLE}.csv"]
 
 
 ARTEFACTS = [

@@ -111,12 +111,9 @@ def map_queries(stem: str) -> tuple[str, ...]:
 
 def planner_variants() -> dict[str, dict[str, dict]]:
     """``{variant: {query: options of improved_astar}}`` (see the module docstring)."""
-    try:
-        from ..reconstruct import VARIANTS
+    from ..reconstruct import VARIANTS
 
-        table2 = {q: dict(line_of_sight=v.line_of_sight, mode=v.mode, **v.astar_options()) for q, v in VARIANTS.items()}
-    except ImportError:  # pragma: no cover
-        table2 = {q: dict(SAME_MOVES, **KEYPOINT_OPTIONS) for q in queries()}
+    table2 = {q: dict(line_of_sight=v.line_of_sight, mode=v.mode, **v.astar_options()) for q, v in VARIANTS.items()}
     return {"table2": table2, "same-moves": {q: dict(SAME_MOVES, **KEYPOINT_OPTIONS) for q in queries()}}
 
 
