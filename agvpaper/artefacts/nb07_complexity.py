@@ -113,7 +113,8 @@ def table4_frame(timings=None):
                  paper_aco_s=p_aco, paper_improved_s=p_imp, paper_ratio=round(p_aco / p_imp, 1),
                  ours_aco_s=o_aco, ours_improved_s=o_imp,
                  ours_ratio=round(o_aco / o_imp, 0) if np.isfinite(o_aco) else np.nan,
-                 paper_time_reduction_pct=round(100 * (1 - p_imp / p_aco), 1),
+                 paper_time_reduction_pct_printed=reported_value("text44", q, "improved_vs_aco", "time_reduction_pct"),
+                 paper_time_reduction_pct_recomputed=round(100 * (1 - p_imp / p_aco), 1),
                  ours_time_reduction_pct=round(100 * (1 - o_imp / o_aco), 3) if np.isfinite(o_aco) else np.nan,
                  aco_found_share=float(by.loc["aco", "found"]) if "aco" in by.index else np.nan)
         )
