@@ -14,7 +14,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable
 
-__all__ = ["Artefact", "all_artefacts", "get_artefact"]
+__all__ = ["Artefact", "all_artefacts", "get_artefact", "figure_builder"]
 
 
 @dataclass(frozen=True)
@@ -54,3 +54,19 @@ def get_artefact(name: str) -> Artefact:
 
         raise AgvPaperError(f"no artefact named {name!r}; run 'python -m agvpaper reproduce --list'")
     return arts[name]
+
+
+def figure_builder(fn: Callable[..., object], name: str) -> Callable[[], Path]:
+    """The ``build`` of a figure artefact: call ``fn(save=True)`` (which draws the figure and
+    saves it as ``figures/<name>.png`` through :func:`agvpaper.figures.save_figure`), close the
+    figure, return the path."""
+
+    def build() -> Path:
+        import matplotlib.pyplot as plt
+
+        from .paths import figures_dir
+
+        plt.close(fn(save=True))
+        return figures_dir() / f"{name}.png"
+
+    return build

@@ -8,7 +8,7 @@ from ..astar import DIRECTIONS, PlanResult, astar
 from ..figures import save_figure
 from ..grid import GridMap, cell_centre
 from ..plotting import plot_cells_path, plot_grid
-from ..reproduce import Artefact
+from ..reproduce import Artefact, figure_builder
 
 __all__ = ["worked_example_map", "worked_example", "tables_frame", "events_frame", "fig01_children_directions", "fig02_worked_example"]
 
@@ -112,24 +112,13 @@ def fig02_worked_example(save: bool = True):
     return fig
 
 
-def _build(fn, name):
-    def build():
-        import matplotlib.pyplot as plt
-
-        fig = fn(save=True)
-        plt.close(fig)
-        from ..paths import figures_dir
-
-        return figures_dir() / f"{name}.png"
-
-    return build
 
 
 ARTEFACTS = [
     Artefact("fig01-children-directions", "figure", "Fig. 1: the eight children directions",
-             _build(fig01_children_directions, "fig01-children-directions")),
+             figure_builder(fig01_children_directions, "fig01-children-directions")),
     Artefact("fig02-astar-worked-example", "figure", "Figs. 2-3: open/close tables on a worked example",
-             _build(fig02_worked_example, "fig02-astar-worked-example")),
+             figure_builder(fig02_worked_example, "fig02-astar-worked-example")),
 ]
 
 

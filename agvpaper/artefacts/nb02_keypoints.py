@@ -21,9 +21,9 @@ from ..grid import GridMap, cell_centre
 from ..keypoints import improved_astar, key_point_trace, select_key_points
 from ..mapio import read_map
 from ..metrics import path_metrics
-from ..paths import figures_dir, maps_dir, results_dir
+from ..paths import maps_dir, results_dir
 from ..plotting import plot_cells_path, plot_grid
-from ..reproduce import Artefact
+from ..reproduce import Artefact, figure_builder
 
 __all__ = [
     "FIG4_CASES",
@@ -550,15 +550,6 @@ def corner_census(n_queries: int = 2000, seed: int = 0, *, corner_cutting: bool 
 # --------------------------------------------------------------------------------------------
 # registry
 # --------------------------------------------------------------------------------------------
-def _fig(fn, name):
-    def build():
-        import matplotlib.pyplot as plt
-
-        fig = fn(save=True)
-        plt.close(fig)
-        return figures_dir() / f"{name}.png"
-
-    return build
 
 
 def _tables(*pairs):
@@ -574,24 +565,24 @@ def _tables(*pairs):
 
 ARTEFACTS = [
     Artefact("fig04-two-sides-test", "figure", "Fig. 4 redrawn: the two-sides test with the computed a, b",
-             _fig(fig04_two_sides_test, "fig04-two-sides-test")),
+             figure_builder(fig04_two_sides_test, "fig04-two-sides-test")),
     Artefact("fig05-segment-intersection", "figure",
              "Fig. 5 redrawn: segment intersection with c1..c4 (and the misprint of Eqs. 8-9)",
-             _fig(fig05_segment_intersection, "fig05-segment-intersection")),
+             figure_builder(fig05_segment_intersection, "fig05-segment-intersection")),
     Artefact("fig06-obstacle-diagonals", "figure", "Fig. 6 redrawn: an obstacle's diagonals with w1..w4",
-             _fig(fig06_obstacle_diagonals, "fig06-obstacle-diagonals")),
+             figure_builder(fig06_obstacle_diagonals, "fig06-obstacle-diagonals")),
     Artefact("fig07-keypoint-trace", "figure", "Fig. 7 loop on a 10x8 map: A* path and key points (paper, safe)",
-             _fig(fig07_keypoint_trace, "fig07-keypoint-trace")),
+             figure_builder(fig07_keypoint_trace, "fig07-keypoint-trace")),
     Artefact("fig07-keypoint-trace-tables", "table", "Fig. 7 loop traced step by step (paper and safe tests)",
              _tables((trace_frame, "fig07-keypoint-trace-paper", {"line_of_sight": "paper"}),
                      (trace_frame, "fig07-keypoint-trace-safe", {"line_of_sight": "safe"}))),
     Artefact("sec3-collinear-leftover", "figure", "Collinear key points the Fig. 7 loop leaves, and mode='complete'",
-             _fig(sec3_collinear_leftover, "sec3-collinear-leftover")),
+             figure_builder(sec3_collinear_leftover, "sec3-collinear-leftover")),
     Artefact("sec3-keypoints-canonical", "table",
              "Key points on the canonical map, both queries and orientations, every option",
              _tables((canonical_comparison, "sec3-keypoints-canonical", {}))),
     Artefact("sec3-line-of-sight-counterexample", "figure", "Maps where the paper's and the safe line of sight disagree",
-             _fig(sec3_line_of_sight_counterexample, "sec3-line-of-sight-counterexample")),
+             figure_builder(sec3_line_of_sight_counterexample, "sec3-line-of-sight-counterexample")),
     Artefact("sec3-line-of-sight-counterexample-table", "table", "Paper vs safe answers on the counterexample maps",
              _tables((counterexample_frame, "sec3-line-of-sight-counterexample", {}))),
 ]

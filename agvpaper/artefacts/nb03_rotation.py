@@ -7,8 +7,8 @@ import math
 
 from ..figures import save_figure, save_table
 from ..grid import cell_centre
-from ..paths import figures_dir, maps_dir
-from ..reproduce import Artefact
+from ..paths import maps_dir
+from ..reproduce import Artefact, figure_builder
 from ..rotation import (
     ALPHA_CONVENTIONS,
     GRID_HEADINGS,
@@ -239,15 +239,6 @@ def fig09_turn_instructions(save: bool = True):
     return fig
 
 
-def _fig(fn, name):
-    def build():
-        import matplotlib.pyplot as plt
-
-        fig = fn(save=True)
-        plt.close(fig)
-        return figures_dir() / f"{name}.png"
-
-    return build
 
 
 def _table(fn, name):
@@ -262,15 +253,15 @@ def _table(fn, name):
 
 ARTEFACTS = [
     Artefact("fig08-rotation-geometry", "figure", "Fig. 8: vectors AB, BD, BC and the angles alpha1, alpha2, theta",
-             _fig(fig08_rotation_geometry, "fig08-rotation-geometry")),
+             figure_builder(fig08_rotation_geometry, "fig08-rotation-geometry")),
     Artefact("table1-rotation-cases", "table", "Table 1 regenerated from the code",
              _table(table1_frame, "table1-rotation-cases")),
     Artefact("table1-vs-geometry", "table", "Table 1 against the cross product, per case, alpha convention and y direction",
              _table(table1_vs_geometry, "table1-vs-geometry")),
     Artefact("table1-vs-geometry-grid", "figure", "Table 1 against the cross product on the 8x8 grid-move turns",
-             _fig(table1_grid_figure, "table1-vs-geometry-grid")),
+             figure_builder(table1_grid_figure, "table1-vs-geometry-grid")),
     Artefact("turn-instructions-example", "table", "Turn instructions on a key-point path (both methods)",
              _table(turns_frame, "turn-instructions-example")),
     Artefact("fig09-turn-instructions", "figure", "Rotation angle and direction at the key points of a path",
-             _fig(fig09_turn_instructions, "fig09-turn-instructions")),
+             figure_builder(fig09_turn_instructions, "fig09-turn-instructions")),
 ]

@@ -9,8 +9,8 @@ from ..figures import save_figure, save_table
 from ..grid import GridMap, cell_centre
 from ..metrics import path_metrics
 from ..obstacles import obstacle_rectangles, path_clearance, standardize_obstacles
-from ..paths import figures_dir, results_dir
-from ..reproduce import Artefact
+from ..paths import results_dir
+from ..reproduce import Artefact, figure_builder
 
 __all__ = [
     "IRREGULAR_SEED",
@@ -137,13 +137,6 @@ def fig10_obstacle_standardization(save: bool = True, seed: int = IRREGULAR_SEED
     return fig
 
 
-def _build_fig():
-    import matplotlib.pyplot as plt
-
-    plt.close(fig10_obstacle_standardization(save=True))
-    return figures_dir() / "fig10-obstacle-standardization.png"
-
-
 def _build_table():
     paths_frame(save=True)
     return results_dir() / "fig10-standardization-paths.csv"
@@ -152,7 +145,7 @@ def _build_table():
 ARTEFACTS = [
     Artefact("fig10-obstacle-standardization", "figure",
              "Fig. 10: irregular obstacles -> rectangles (+ margin) and the paths planned on each",
-             _build_fig),
+             figure_builder(fig10_obstacle_standardization, "fig10-obstacle-standardization")),
     Artefact("fig10-standardization-paths", "table",
              "Length, turns and clearance of A* / improved A* paths before and after standardization",
              _build_table),

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from ..figures import save_figure, save_table
 from ..mapio import read_map
-from ..paths import figures_dir, maps_dir, results_dir
+from ..paths import maps_dir, results_dir
 from ..reconstruct import (
     ALGORITHMS,
     METRICS,
@@ -21,7 +21,7 @@ from ..reconstruct import (
     reconstruct_paper_maps,
     reconstructed_map_path,
 )
-from ..reproduce import Artefact
+from ..reproduce import Artefact, figure_builder
 
 __all__ = [
     "CANONICAL_MAP",
@@ -232,13 +232,6 @@ def _rerun_maps():
     segments_frame(save=True)
 
 
-def _build_fig():
-    import matplotlib.pyplot as plt
-
-    plt.close(fig11_astar_vs_improved(save=True))
-    return figures_dir() / "fig11-astar-vs-improved.png"
-
-
 def _build_table():
     table2_frame(save=True)
     claims_frame(save=True)
@@ -252,7 +245,7 @@ ARTEFACTS = [
              "The reconstructed paper maps (data/maps/paper_reconstructed_*.txt) and their objective terms",
              build_maps, rerun=_rerun_maps),
     Artefact("fig11-astar-vs-improved", "figure",
-             "Fig. 11: A* vs improved A* paths, both queries, canonical and reconstructed maps", _build_fig),
+             "Fig. 11: A* vs improved A* paths, both queries, canonical and reconstructed maps", figure_builder(fig11_astar_vs_improved, "fig11-astar-vs-improved")),
     Artefact("table2-astar-vs-improved", "table",
              "Table 2 side by side (paper, ours, difference) and the Sec. 4.2 percentage claims", _build_table),
 ]
