@@ -349,7 +349,8 @@ def claims_frame(runs=None, planners=None):
     :func:`planner_variants`), metric, paper_change, paper_pct (signed: negative = the improved A*
     is shorter / turns less), improved (ours), aco_mean, change_vs_mean, pct_vs_mean,
     pct_min, pct_max (over the seeds: the spread of the claim), and the share of seeds for
-    which the claim's direction holds (``same_sign_share``).
+    which the claim's direction holds (``same_sign_share``; differences within 1e-6 count as
+    ties, which the cache's 6-decimal lengths cannot resolve). Numbers are rounded to 3 decimals.
     """
     import pandas as pd
 
@@ -372,8 +373,11 @@ def claims_frame(runs=None, planners=None):
                              paper_pct=sign * reported_value("text43", q, "improved_vs_aco", pname),
                              improved=ours, aco_mean=mean, change_vs_mean=ours - mean,
                              pct_vs_mean=100 * (ours - mean) / mean, pct_min=pct.min(), pct_max=pct.max(),
-                             same_sign_share=float(np.mean(np.sign(ours - per_seed) == sign))))
-    return pd.DataFrame(rows)
+                             same_sign_share=float(np.mean(np.sign(np.round(ours - per_seed, 6)) == sign))))
+    df = pd.DataFrame(rows)
+    num = df.select_dtypes("number").columns
+    df[num] = df[num].round(3) + 0.0  # + 0.0 turns a rounded -0.0 into 0.0
+    return df
 
 
 # --- figures ----------------------------------------------------------------------------------

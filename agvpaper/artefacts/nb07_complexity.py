@@ -11,7 +11,7 @@ import numpy as np
 
 from ..complexity import PAPER_NC, fit_loglog_slope, t_ant, t_astar, t_heap_astar, t_improved_astar
 from ..figures import save_figure, save_table
-from ..paths import figures_dir
+from ..paths import figures_dir, results_dir
 from ..reproduce import Artefact
 from ..sweep import load_sweep, load_table4_timings, rerun_sweep, rerun_table4_timings
 
@@ -20,6 +20,7 @@ __all__ = [
     "FIT_MIN_SIZE",
     "model_frame",
     "slopes_frame",
+    "load_slopes",
     "table4_frame",
     "fig13_complexity_models",
     "fig13_complexity_measured",
@@ -90,19 +91,35 @@ def slopes_frame(sweep=None):
     return pd.DataFrame(rows)
 
 
+def load_slopes():
+    """The committed slopes, ``data/results/complexity_slopes.csv`` (what :func:`slopes_frame`
+    gave on the committed sweep; ``reproduce --only complexity_slopes`` rewrites it)."""
+    import pandas as pd
+
+    path = results_dir() / "complexity_slopes.csv"
+    if not path.exists():
+        _build_slopes()
+    return pd.read_csv(path)
+
+
 def table4_frame(timings=None):
     """Table 4 side by side: paper's MATLAB seconds and ours, with the ACO / improved ratios.
 
-    One row per map and query. The paper's seconds come from ``data/paper/reported.csv``;
+    One row per map and query; a reconstructed map (``paper_reconstructed_*``) only for the
+    query it was reconstructed for (:func:`agvpaper.artefacts.nb06_aco.map_queries`). The
+    paper's seconds and its "shortened about 93 % / 97 %" come from ``data/paper/reported.csv``;
     ours are the medians in ``table4_timings.csv``.
     """
     import pandas as pd
 
     from ..reported import reported_value
+    from .nb06_aco import map_queries
 
     t = load_table4_timings() if timings is None else timings
     rows = []
     for (mname, q), sub in t.groupby(["map", "query"], sort=False):
+        if q not in map_queries(mname):
+            continue
         by = sub.set_index("algorithm")
         p_aco = reported_value("table4", q, "aco", "seconds")
         p_imp = reported_value("table4", q, "improved", "seconds")
