@@ -34,6 +34,7 @@ __all__ = [
     "build_maps",
     "segments_frame",
     "canonical_range_frame",
+    "safe_test_frame",
 ]
 
 #: The canonical map, in the orientation that gives the paper's A* row of q2 (first row at the
@@ -232,12 +233,39 @@ def _rerun_maps():
     segments_frame(save=True)
 
 
+def safe_test_frame(save: bool = True):
+    """The improved A* of every (environment, query) under the paper's obstacle test and under
+    the safe one: metrics of both, and the key-point segments the paper's test accepts but the
+    safe test refuses (they graze an obstacle corner or pass between two diagonally touching
+    obstacles)."""
+    import pandas as pd
+
+    from ..geometry import line_of_sight
+    from ..keypoints import select_key_points
+    from ..metrics import path_metrics
+
+    rows = []
+    for (env, q), (stem, g, res) in plans().items():
+        keys = res.key_points
+        unsafe = [(a, c) for a, c in zip(keys, keys[1:]) if not line_of_sight(g, a, c, "safe")]
+        safe = path_metrics(select_key_points(g, res.astar_path, line_of_sight="safe", mode="complete"))
+        rows.append(dict(environment=env, query=q, map=stem,
+                         paper_test=f"{res.metrics.nodes} / {res.metrics.length:.3f} / {res.metrics.turns}",
+                         segments_refused_by_safe_test=" ".join(f"{a}->{c}" for a, c in unsafe) or "none",
+                         safe_test=f"{safe.nodes} / {safe.length:.3f} / {safe.turns}"))
+    df = pd.DataFrame(rows)
+    if save:
+        save_table(df, "table2-safe-line-of-sight")
+    return df
+
+
 def _build_table():
     table2_frame(save=True)
     claims_frame(save=True)
     canonical_range_frame(save=True)
+    safe_test_frame(save=True)
     return [results_dir() / "table2-astar-vs-improved.csv", results_dir() / "table2-claims.csv",
-            results_dir() / f"{CANONICAL_RANGE_TABLE}.csv"]
+            results_dir() / f"{CANONICAL_RANGE_TABLE}.csv", results_dir() / "table2-safe-line-of-sight.csv"]
 
 
 ARTEFACTS = [

@@ -40,10 +40,10 @@ from ..figures import save_figure, save_table
 from ..grid import GridMap, cell_centre
 from ..mapio import read_map
 from ..metrics import path_metrics
-from ..paths import figures_dir, maps_dir, results_dir
+from ..paths import maps_dir, results_dir
 from ..plotting import plot_cells_path, plot_grid, plot_path
 from ..reported import queries, reported_value
-from ..reproduce import Artefact
+from ..reproduce import Artefact, figure_builder
 
 __all__ = [
     "SWEEP_SEEDS",
@@ -471,15 +471,6 @@ def fig_aco_convergence(save: bool = True, curves=None):
 # --- registry ---------------------------------------------------------------------------------
 
 
-def _fig_build(fn, name):
-    def build():
-        import matplotlib.pyplot as plt
-
-        fig = fn(save=True)
-        plt.close(fig)
-        return figures_dir() / f"{name}.png"
-
-    return build
 
 
 def _build_sweep_summary():
@@ -502,7 +493,7 @@ ARTEFACTS = [
     Artefact("aco_table3", "table", "Table 3: A*, improved A* and ant colony, paper vs ours (over seeds)", _build_table3),
     Artefact("aco_text43_claims", "table", "Sec. 4.3 text: +8 %/-70 % and -4 %/-40 % recomputed", _build_claims),
     Artefact("fig12-aco-vs-improved", "figure", "Fig. 12: ant colony vs improved A* paths",
-             _fig_build(fig12_aco_vs_improved, "fig12-aco-vs-improved")),
+             figure_builder(fig12_aco_vs_improved, "fig12-aco-vs-improved")),
     Artefact("aco-convergence", "figure", "Ant colony convergence and dead-ant share",
-             _fig_build(fig_aco_convergence, "aco-convergence")),
+             figure_builder(fig_aco_convergence, "aco-convergence")),
 ]

@@ -11,8 +11,8 @@ import numpy as np
 
 from ..complexity import PAPER_NC, fit_loglog_slope, t_ant, t_astar, t_heap_astar, t_improved_astar
 from ..figures import save_figure, save_table
-from ..paths import figures_dir, results_dir
-from ..reproduce import Artefact
+from ..paths import results_dir
+from ..reproduce import Artefact, figure_builder
 from ..sweep import load_sweep, load_table4_timings, rerun_sweep, rerun_table4_timings
 
 __all__ = [
@@ -251,15 +251,6 @@ def fig13_complexity_measured(save: bool = True, sweep=None):
 # --- registry ---------------------------------------------------------------------------------
 
 
-def _fig_build(fn, name):
-    def build():
-        import matplotlib.pyplot as plt
-
-        fig = fn(save=True)
-        plt.close(fig)
-        return figures_dir() / f"{name}.png"
-
-    return build
 
 
 def _build_slopes():
@@ -272,9 +263,9 @@ def _build_table4():
 
 ARTEFACTS = [
     Artefact("fig13-complexity-models", "figure", "Fig. 13: the paper's Eqs. 22-24 (linear and log-log)",
-             _fig_build(fig13_complexity_models, "fig13-complexity-models")),
+             figure_builder(fig13_complexity_models, "fig13-complexity-models")),
     Artefact("fig13-complexity-measured", "figure", "Fig. 13 measured: work and wall time vs map nodes (sweep cache)",
-             _fig_build(fig13_complexity_measured, "fig13-complexity-measured"), rerun=rerun_sweep),
+             figure_builder(fig13_complexity_measured, "fig13-complexity-measured"), rerun=rerun_sweep),
     Artefact("complexity_slopes", "table", "Sec. 4.3: fitted log-log slopes of the measured sweep", _build_slopes),
     Artefact("table4_comparison", "table", "Table 4: paper's seconds vs ours, ACO / improved A* ratio",
              _build_table4, rerun=rerun_table4_timings),
