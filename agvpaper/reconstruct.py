@@ -348,6 +348,40 @@ def _mutate(rng, rects: tuple[Rect, ...], size: int, max_side: int, n_range, pro
     return cand if layout_ok(cand, protected, size) else None
 
 
+def _shake(rng, rects: tuple[Rect, ...], mutate) -> tuple[Rect, ...]:
+    """``rects`` moved by 1-5 random mutations (a mutation that fails is skipped)."""
+    cur = rects
+    for _ in range(int(rng.integers(1, 6))):
+        cand = mutate(cur)
+        cur = cand if cand is not None else cur
+    return cur
+
+
+def _anneal(rng, cur, energy, key, done, mutate, steps: int, t_start: float, t_end: float, best):
+    """One simulated-annealing run from ``cur``, shared by :func:`search` and :func:`targeted_search`.
+
+    ``energy(rects)`` decides acceptance (Metropolis rule, geometric temperature schedule from
+    ``t_start`` to ``t_end``); ``key(rects)`` ranks layouts for the best one kept; the run stops
+    early once ``done(best_key)``. ``best = (best_key, best_rects)`` is updated and returned.
+    """
+    e = energy(cur)
+    if key(cur) < best[0]:
+        best = (key(cur), cur)
+    for k in range(steps):
+        if done(best[0]):
+            break
+        T = t_start * (t_end / t_start) ** (k / max(steps - 1, 1))
+        cand = mutate(cur)
+        if cand is None:
+            continue
+        ec = energy(cand)
+        if ec <= e or rng.random() < math.exp(-(ec - e) / T):
+            cur, e = cand, ec
+            if key(cur) < best[0]:
+                best = (key(cur), cur)
+    return best
+
+
 def search(queries: Sequence[str] = ("q1", "q2"), *, seed: int = 0, restarts: int = 20, steps: int = 4000,
            n_rects: tuple[int, int] = (3, 14), max_side: int = 8, t_start: float = 2.0, t_end: float = 0.05,
            polish: int = 10, variants: Mapping[str, QueryVariant] | None = None, targets=None,
@@ -407,36 +441,24 @@ def search(queries: Sequence[str] = ("q1", "q2"), *, seed: int = 0, restarts: in
             cache[rects] = hit
         return hit
 
-    best_rects, best_e, best_terms = None, math.inf, None
+    def mutate(rects):
+        return _mutate(rng, rects, size, max_side, n_rects, protected)
+
+    best_e, best_rects = math.inf, None
     runs = 0
     for _ in range(restarts):
         runs += 1
         if best_rects is not None and runs % 2 == 0:
             # every second run starts from the best layout so far, shaken by a few moves
-            cur = best_rects
-            for _ in range(int(rng.integers(1, 6))):
-                cand = _mutate(rng, cur, size, max_side, n_rects, protected)
-                cur = cand if cand is not None else cur
+            cur = _shake(rng, best_rects, mutate)
         else:
             n0 = int(rng.integers(n_rects[0], n_rects[1] + 1))
             cur = tuple(sorted(_random_layout(rng, n0, size, max_side, protected)))
-        e, terms = energy(cur)
-        if e < best_e:
-            best_rects, best_e, best_terms = cur, e, terms
-        for k in range(steps):
-            if best_e == 0.0:
-                break
-            T = t_start * (t_end / t_start) ** (k / max(steps - 1, 1))
-            cand = _mutate(rng, cur, size, max_side, n_rects, protected)
-            if cand is None:
-                continue
-            ec, tc = energy(cand)
-            if ec <= e or rng.random() < math.exp(-(ec - e) / T):
-                cur, e = cand, ec
-                if e < best_e:
-                    best_rects, best_e, best_terms = cur, e, tc
+        best_e, best_rects = _anneal(rng, cur, lambda r: energy(r)[0], lambda r: energy(r)[0], lambda k: k == 0.0,
+                                     mutate, steps, t_start, t_end, (best_e, best_rects))
         if best_e == 0.0:
             break
+    best_terms = energy(best_rects)[1]
     # polish: best-improvement descent over the whole neighbourhood of the best layouts
     elite = sorted(((v[0], k) for k, v in cache.items()), key=lambda t: (t[0], t[1]))[:polish]
     for e0, start in elite:
@@ -627,33 +649,20 @@ def targeted_search(polylines: Mapping[str, Sequence], *, seed: int = 0, restart
             cache[rects] = hit
         return hit
 
+    def mutate(rects):
+        return _mutate(rng, rects, size, max_side, n_rects, protected)
+
     base = bend_seed_layout(polylines.values(), protected, size)
-    best_key, best_rects = (math.inf, math.inf), base
+    best = ((math.inf, math.inf), base)
     runs = 0
     for run in range(restarts):
         runs += 1
-        cur = base
-        if run > 0:
-            for _ in range(int(rng.integers(1, 6))):
-                cand = _mutate(rng, cur, size, max_side, n_rects, protected)
-                cur = cand if cand is not None else cur
-        e, obj, dist, _ = energy(cur)
-        for k in range(steps):
-            if (obj, dist) < best_key:
-                best_key, best_rects = (obj, dist), cur
-            if best_key[0] == 0.0:
-                break
-            T = t_start * (t_end / t_start) ** (k / max(steps - 1, 1))
-            cand = _mutate(rng, cur, size, max_side, n_rects, protected)
-            if cand is None:
-                continue
-            ec, oc, dc, _ = energy(cand)
-            if ec <= e or rng.random() < math.exp(-(ec - e) / T):
-                cur, e, obj, dist = cand, ec, oc, dc
-        if (obj, dist) < best_key:
-            best_key, best_rects = (obj, dist), cur
-        if best_key[0] == 0.0:
+        cur = _shake(rng, base, mutate) if run > 0 else base
+        best = _anneal(rng, cur, lambda r: energy(r)[0], lambda r: energy(r)[1:3], lambda k: k[0] == 0.0,
+                       mutate, steps, t_start, t_end, best)
+        if best[0][0] == 0.0:
             break
+    best_rects = best[1]
     _, obj, _, terms = energy(best_rects)
     return SearchResult(tuple(best_rects), layout_grid(best_rects, size), obj, terms, queries, int(seed), len(cache), runs)
 
