@@ -8,8 +8,8 @@ Run::
 Prints, per map and query (a reconstructed map only for the query it was reconstructed for),
 the median wall time (and CPU time) of ``repeats`` ant colony runs (seeds 0 .. repeats-1), the
 median time of the improved A* (with the Table 2 notebook's A* variant for that query), their
-ratio, and the paper's MATLAB times and ratio (read from data/paper/reported.csv). The speed
-target of issue 5 is a median ant colony run under 0.5 s. Wall time depends on the load of the
+ratio, and the paper's MATLAB times and ratio (read from data/paper/reported.csv). The project's speed
+target is a median ant colony run under 0.5 s. Wall time depends on the load of the
 machine; CPU time less so.
 """
 

@@ -1,4 +1,4 @@
-"""Benchmark: agvpaper.astar against networkx and python-pathfinding (issue 2, "Speed").
+"""Benchmark: agvpaper.astar against networkx and python-pathfinding.
 
 Same inputs for every library: the 20x20 canonical map (both orientations) with the paper's
 two queries, and every Moving AI map in data/movingai/ with an evenly spaced sample of its

@@ -1,5 +1,5 @@
 """Benchmark: agvpaper.astar and improved_astar against networkx, python-pathfinding,
-pyastar2d, tcod and scipy's csgraph Dijkstra (issue 6, "Speed targets").
+pyastar2d, tcod and scipy's csgraph Dijkstra.
 
 Inputs: the 20x20 maps with the paper's two queries, a seeded random 512x512 map with 20 %
 obstacles and 10 seeded random connected queries, and every Moving AI map in data/movingai/
