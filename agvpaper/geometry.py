@@ -548,9 +548,9 @@ def line_of_sight(grid: GridMap, a_cell, c_cell, mode: str = "safe") -> bool:
 def blocking_cells(grid: GridMap, a_cell, c_cell, mode: str = "safe") -> list[tuple[int, int]]:
     """The obstacle cells that block the segment between two cell centres, under ``mode``.
 
-    The same test as :func:`line_of_sight`, vectorised with numpy over the candidate cells
-    (the obstacle cells of the rectangle spanned by the two cells) and returning all hits,
-    ordered by y then x. ``line_of_sight(...)`` is ``not blocking_cells(...)``.
+    The same test as :func:`line_of_sight` (the same compiled per-cell tests) over the
+    candidate cells (the obstacle cells of the rectangle spanned by the two cells), returning
+    all hits, ordered by y then x. ``line_of_sight(...)`` is ``not blocking_cells(...)``.
 
     Examples
     --------
@@ -567,35 +567,14 @@ def blocking_cells(grid: GridMap, a_cell, c_cell, mode: str = "safe") -> list[tu
     code = check_line_of_sight_mode(mode)
     a = _check_in_bounds(grid, a_cell, "segment start")
     c = _check_in_bounds(grid, c_cell, "segment end")
-    x_lo, x_hi = min(a[0], c[0]), max(a[0], c[0])
-    y_lo, y_hi = min(a[1], c[1]), max(a[1], c[1])
-    sub = grid.blocked[y_lo : y_hi + 1, x_lo : x_hi + 1]
-    ys, xs = np.nonzero(sub)
-    if len(xs) == 0:
-        return []
-    ox = 2 * (xs.astype(np.int64) + x_lo)
-    oy = 2 * (ys.astype(np.int64) + y_lo)
-    X0, Y0, X1, Y1 = (np.int64(v) for v in (2 * a[0] + 1, 2 * a[1] + 1, 2 * c[0] + 1, 2 * c[1] + 1))
-
-    def cr(px, py, qx, qy, rx, ry):
-        return (qx - px) * (ry - py) - (qy - py) * (rx - px)
-
-    def opp(u, v):
-        return ((u > 0) & (v < 0)) | ((u < 0) & (v > 0))
-
-    x1, y1 = ox + 2, oy + 2
-    if code == 0:
-        nq = opp(cr(X0, Y0, X1, Y1, x1, y1), cr(X0, Y0, X1, Y1, ox, oy)) & opp(
-            cr(ox, oy, x1, y1, X0, Y0), cr(ox, oy, x1, y1, X1, Y1)
-        )
-        pm = opp(cr(X0, Y0, X1, Y1, x1, oy), cr(X0, Y0, X1, Y1, ox, y1)) & opp(
-            cr(ox, y1, x1, oy, X0, Y0), cr(ox, y1, x1, oy, X1, Y1)
-        )
-        hit = nq | pm
-    else:
-        s = np.stack([cr(X0, Y0, X1, Y1, px, py) for px, py in ((ox, oy), (x1, oy), (x1, y1), (ox, y1))])
-        hit = ~((s > 0).all(axis=0) | (s < 0).all(axis=0))
-    return [(int(x), int(y)) for x, y in zip(ox[hit] // 2, oy[hit] // 2)]
+    hits = _hits_paper if code == 0 else _hits_safe  # the compiled tests line_of_sight uses
+    X0, Y0, X1, Y1 = 2 * a[0] + 1, 2 * a[1] + 1, 2 * c[0] + 1, 2 * c[1] + 1
+    out = []
+    for y in range(min(a[1], c[1]), max(a[1], c[1]) + 1):
+        for x in range(min(a[0], c[0]), max(a[0], c[0]) + 1):
+            if grid.blocked[y, x] and hits(X0, Y0, X1, Y1, 2 * x, 2 * y):
+                out.append((x, y))
+    return out
 
 
 def obstacle_corners_on_segment(grid: GridMap, a_cell, c_cell) -> list[tuple[tuple[int, int], tuple[tuple[int, int], ...]]]:

@@ -261,7 +261,7 @@ def _centre(c):
 
 
 @given(grid_and_segment())
-def test_kernel_numpy_and_scalar_equations_agree(gs):
+def test_compiled_tests_and_scalar_equations_agree(gs):
     g, a, c = gs
     A, C = _centre(a), _centre(c)
     obstacles = [(x, y) for y in range(g.height) for x in range(g.width) if g.blocked[y, x]]
