@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 import math
 
 import pandas as pd
@@ -272,3 +273,48 @@ def test_polyline_distance_is_zero_on_own_key_points():
     g = layout_grid([(8, 8, 3, 3)])
     ev = evaluate(g, ("q2",))
     assert polyline_distance(ev, {"q2": ev["q2"]["result"].key_points}) == 0.0
+
+
+def test_staircase_requirements_blockers_make_the_loop_keep_the_key_points():
+    # Outside truth: the real Fig. 7 loop (select_key_points) on a grid with one blocker per
+    # requirement keeps exactly the wanted key points, and without the blockers it does not.
+    from agvpaper.keypoints import select_key_points
+    from agvpaper.reconstruct import staircase_requirements
+
+    cases = [
+        ([(0, 0), (0, 1), (0, 2), (1, 2), (2, 2)], [(0, 0), (0, 2), (2, 2)]),
+        ([(0, 0), (0, 1), (0, 2), (0, 3), (1, 3), (2, 3), (3, 3), (3, 4)], [(0, 0), (0, 3), (3, 3), (3, 4)]),
+    ]
+    for path, keys in cases:
+        forbidden, blockers = staircase_requirements(path, keys)
+        assert set(path) <= forbidden and len(blockers) == len(keys) - 2
+        for choice in itertools.product(*blockers):
+            g = GridMap.from_rectangles(5, 5, [(x, y, 1, 1) for x, y in choice])
+            assert select_key_points(g, path, line_of_sight="paper", mode="paper") == keys
+        assert select_key_points(GridMap.empty(5, 5), path, line_of_sight="paper", mode="paper") != keys
+
+
+def test_staircase_competitors_by_hand():
+    from agvpaper.reconstruct import staircase_competitors
+
+    # (1, 1)'s other neighbour (0, 1) is as far from the goal (1, 1) as its predecessor (1, 0): a tie
+    assert staircase_competitors([(0, 0), (1, 0), (1, 1)], (1, 1)) == ([], [(0, 1)])
+    # goal (3, 1): (1, 1)'s W neighbour (0, 1) is at distance 3 from it, its predecessor (1, 0) at
+    # sqrt(5) < 3: not a competitor; (2, 1)'s S neighbour (2, 0) (sqrt 2) is nearer than (1, 1) (2):
+    # strict; (3, 1)'s S neighbour (3, 0) and its predecessor (2, 1) are both at 1: a tie
+    assert staircase_competitors([(0, 0), (1, 0), (1, 1), (2, 1), (3, 1)], (3, 1)) == ([(2, 0)], [(3, 0)])
+
+
+def test_staircase_search_regenerates_the_committed_q1_map():
+    from agvpaper.reconstruct import staircase_search
+
+    r = staircase_search("q1")
+    assert r.objective == 0.0
+    assert layout_ok(r.rects, [c for sg in query_cells().values() for c in sg])
+    committed = load_reconstructed_maps()[next(p.stem for p in PLANS if p.queries == ("q1",))]
+    assert r.grid == committed
+    ev = evaluate(committed, ("q1",))["q1"]
+    tg = paper_targets(("q1",))["q1"]
+    for a in ALGORITHMS:
+        assert (ev[a].nodes, ev[a].turns) == (tg[a]["nodes"], tg[a]["turns"])
+        assert abs(ev[a].length - tg[a]["length"]) < 0.0005
