@@ -147,14 +147,11 @@ def test_committed_maps_give_the_cached_metrics():
 # --- all shortest paths: DAG, exact turn range, key points over every path ---------------------
 from agvpaper import astar  # noqa: E402
 from agvpaper.metrics import path_metrics  # noqa: E402
-from agvpaper.reconstruct import (  # noqa: E402
-    bend_seed_layout,
-    key_point_polylines,
+from agvpaper.reconstruct import bend_seed_layout, key_point_polylines, polyline_distance, targeted_search  # noqa: E402
+from agvpaper.shortest_paths import (  # noqa: E402
     keypoint_range_of_shortest_paths,
-    polyline_distance,
     shortest_path_dag,
     shortest_paths,
-    targeted_search,
     turn_range_of_shortest_paths,
 )
 from agvpaper.errors import NoPathError  # noqa: E402

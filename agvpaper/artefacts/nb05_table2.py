@@ -182,13 +182,13 @@ CANONICAL_RANGE_TABLE = "reconstruction-canonical-range"
 def canonical_range_frame(save: bool = True):
     """What ANY optimal A* could report on the canonical map: for each query (with its
     :data:`~agvpaper.reconstruct.VARIANTS` move set), the exact least and most turns over all
-    shortest paths (:func:`~agvpaper.reconstruct.turn_range_of_shortest_paths`) and the range of
+    shortest paths (:func:`~agvpaper.shortest_paths.turn_range_of_shortest_paths`) and the range of
     the improved A* (paper line of sight and loop) run on every one of them
-    (:func:`~agvpaper.reconstruct.keypoint_range_of_shortest_paths`), beside the paper's numbers
+    (:func:`~agvpaper.shortest_paths.keypoint_range_of_shortest_paths`), beside the paper's numbers
     and whether they are attainable (CSV ``reconstruction-canonical-range``; ~1 s)."""
     import pandas as pd
 
-    from ..reconstruct import keypoint_range_of_shortest_paths, shortest_paths, turn_range_of_shortest_paths
+    from ..shortest_paths import keypoint_range_of_shortest_paths, shortest_paths, turn_range_of_shortest_paths
 
     canon = read_map(maps_dir() / f"{CANONICAL_MAP}.txt", name=CANONICAL_MAP)
     targets = paper_targets(QUERIES)
