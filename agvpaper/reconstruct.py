@@ -1070,7 +1070,8 @@ def reconstruct_paper_maps(plans: Sequence[ReconstructionPlan] = PLANS, *, write
             ]
             write_map(r.grid, reconstructed_map_path(p.stem), comments=comments)
         fr = terms_frame(p.stem, r.grid, p.queries)
-        fr["seed"], fr["restarts"], fr["steps"] = p.seed, p.restarts, p.steps
+        # a deterministic (staircase) plan has no seed or budget: leave those cells empty
+        fr["seed"], fr["restarts"], fr["steps"] = (None, None, None) if p.method == "staircase" else (p.seed, p.restarts, p.steps)
         fr["evaluations"], fr["runs"], fr["runtime_s"] = r.evaluations, r.restarts, round(secs, 1)
         fr["method"] = "staircase_search" if p.method == "staircase" else ("targeted_search" if p.polylines else "search")
         frames.append(fr)
