@@ -347,6 +347,17 @@ def _mutate(rng, rects: tuple[Rect, ...], size: int, max_side: int, n_range, pro
     return cand if layout_ok(cand, protected, size) else None
 
 
+def _search_setup(queries, targets, variants, restarts: int, steps: int, seed):
+    """Defaults and checks shared by :func:`search` and :func:`targeted_search`:
+    ``(targets, variants, rng, query cells, protected cells)``."""
+    targets = paper_targets(queries) if targets is None else targets
+    variants = VARIANTS if variants is None else variants
+    if restarts < 1 or steps < 0:
+        raise InvalidQueryError(f"restarts must be >= 1 and steps >= 0, got {restarts}, {steps}")
+    qcells = query_cells()
+    return targets, variants, np.random.default_rng(seed), qcells, _protected_cells(qcells)
+
+
 def _shake(rng, rects: tuple[Rect, ...], mutate) -> tuple[Rect, ...]:
     """``rects`` moved by 1-5 random mutations (a mutation that fails is skipped)."""
     cur = rects
@@ -423,13 +434,7 @@ def search(queries: Sequence[str] = ("q1", "q2"), *, seed: int = 0, restarts: in
     True
     """
     queries = tuple(queries)
-    targets = paper_targets(queries) if targets is None else targets
-    variants = VARIANTS if variants is None else variants
-    if restarts < 1 or steps < 0:
-        raise InvalidQueryError(f"restarts must be >= 1 and steps >= 0, got {restarts}, {steps}")
-    rng = np.random.default_rng(seed)
-    qcells = query_cells()
-    protected = _protected_cells(qcells)
+    targets, variants, rng, qcells, protected = _search_setup(queries, targets, variants, restarts, steps, seed)
     cache: dict[tuple, tuple[float, dict]] = {}
 
     def energy(rects):
@@ -628,13 +633,7 @@ def targeted_search(polylines: Mapping[str, Sequence], *, seed: int = 0, restart
     True
     """
     queries = tuple(polylines)
-    targets = paper_targets(queries) if targets is None else targets
-    variants = VARIANTS if variants is None else variants
-    if restarts < 1 or steps < 0:
-        raise InvalidQueryError(f"restarts must be >= 1 and steps >= 0, got {restarts}, {steps}")
-    rng = np.random.default_rng(seed)
-    qcells = query_cells()
-    protected = _protected_cells(qcells)
+    targets, variants, rng, qcells, protected = _search_setup(queries, targets, variants, restarts, steps, seed)
     cache: dict = {}
 
     def energy(rects):

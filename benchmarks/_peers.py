@@ -256,15 +256,22 @@ def tcod_no_corner_cutting():
             graph.add_edge((di, dj), diag, cost=free, condition=(side_i & side_j).astype(np.int8))
         graph.set_heuristic(cardinal=TCOD_SCALE, diagonal=diag)
 
-        def solve(s, t):
-            pf = tcod.path.Pathfinder(graph)
-            pf.add_root((s[1], s[0]))
-            p = pf.path_to((t[1], t[0]))
-            return [(int(j), int(i)) for i, j in p] if len(p) else None
-
-        return solve
+        return _tcod_solver(graph)
 
     return prepare
+
+
+def _tcod_solver(graph) -> Solve:
+    """A query function on a tcod graph: a new Pathfinder per query, (x, y) cells in and out."""
+    import tcod.path
+
+    def solve(s, t):
+        pf = tcod.path.Pathfinder(graph)
+        pf.add_root((s[1], s[0]))
+        p = pf.path_to((t[1], t[0]))
+        return [(int(j), int(i)) for i, j in p] if len(p) else None
+
+    return solve
 
 
 def tcod_simple_graph():
@@ -276,13 +283,7 @@ def tcod_simple_graph():
     def prepare(grid: GridMap) -> Solve:
         graph = tcod.path.SimpleGraph(cost=(~grid.blocked).astype(np.int8), cardinal=TCOD_SCALE, diagonal=diag)
 
-        def solve(s, t):
-            pf = tcod.path.Pathfinder(graph)
-            pf.add_root((s[1], s[0]))
-            p = pf.path_to((t[1], t[0]))
-            return [(int(j), int(i)) for i, j in p] if len(p) else None
-
-        return solve
+        return _tcod_solver(graph)
 
     return prepare
 

@@ -43,7 +43,6 @@ def tables_frame(result: PlanResult, steps: int):
     """For steps 1..``steps``: the node closed, then the open table sorted by F (Fig. 2)."""
     import pandas as pd
 
-    closed_so_far: list = []
     rows = []
     for step in range(1, steps + 1):
         open_rows, closed = result.tables(step)
@@ -57,8 +56,6 @@ def tables_frame(result: PlanResult, steps: int):
                 "|open|": len(open_rows),
             }
         )
-        closed_so_far = closed
-    del closed_so_far
     return pd.DataFrame(rows)
 
 
