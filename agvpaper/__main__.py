@@ -14,8 +14,8 @@ from .errors import AgvPaperError
 
 
 def _cmd_reproduce(args) -> int:
-    from .paths import project_root
-    from .reproduce import all_artefacts, get_artefact
+    from .paper.locations import project_root
+    from .paper.registry import all_artefacts, get_artefact
 
     if args.list:
         for art in all_artefacts():
@@ -35,9 +35,9 @@ def _cmd_reproduce(args) -> int:
 
 
 def _cmd_plan(args) -> int:
-    from .astar import astar
+    from .planning.astar import astar
     from .mapio import read_map, read_movingai_map
-    from .metrics import path_metrics
+    from .planning.metrics import path_metrics
 
     path = Path(args.map)
     grid = read_movingai_map(path) if path.suffix == ".map" else read_map(path)
@@ -47,8 +47,8 @@ def _cmd_plan(args) -> int:
     print(f"A* path     : {path_metrics(res.path)}  expanded={res.expanded}")
     print("cells       : " + " ".join(f"({x},{y})" for x, y in res.path))
     if args.improved:
-        from .keypoints import select_key_points
-        from .rotation import turn_instructions
+        from .planning.keypoints import select_key_points
+        from .planning.rotation import turn_instructions
 
         keys = select_key_points(grid, res.path, line_of_sight=args.line_of_sight, mode=args.mode)
         centres = [(x + 0.5, y + 0.5) for x, y in keys]

@@ -21,7 +21,7 @@ from typing import Callable
 import numpy as np
 
 from agvpaper import GridMap, astar, read_map, read_movingai_map, read_movingai_scenarios
-from agvpaper.paths import maps_dir, movingai_dir
+from agvpaper.paper.locations import maps_dir, movingai_dir
 
 SQRT2 = math.sqrt(2.0)
 # (dx, dy) for the 8 moves; y is the row index, as in GridMap.blocked[y, x]
@@ -49,7 +49,7 @@ class Bench:
 
 def paper_maps() -> list[Bench]:
     """The 20x20 canonical map in both orientations with the paper's two queries."""
-    from agvpaper.reported import queries
+    from agvpaper.paper.reported import queries
 
     out = []
     qs = queries()
@@ -85,7 +85,7 @@ def random_map(size: int = 512, density: float = 0.2, seed: int = 0, n_queries: 
     """A seeded random map and random connected start/goal pairs (seeded) in its largest region."""
     from scipy import ndimage
 
-    from agvpaper.sweep import random_square_map
+    from agvpaper.paper.sweep import random_square_map
 
     q = random_square_map(size, density, seed)
     labels, _ = ndimage.label(~q.grid.blocked)
@@ -159,7 +159,7 @@ def ours(heuristic: str = "euclidean"):
 
 
 def ours_improved():
-    from agvpaper.keypoints import improved_astar
+    from agvpaper.planning.keypoints import improved_astar
 
     def prepare(grid: GridMap) -> Solve:
         def solve(s, t):

@@ -21,8 +21,8 @@ import statistics
 import time
 
 from agvpaper import GridMap, aco, read_map
-from agvpaper.paths import maps_dir
-from agvpaper.reported import queries, reported_value
+from agvpaper.paper.locations import maps_dir
+from agvpaper.paper.reported import queries, reported_value
 
 
 def _maps():
@@ -48,10 +48,10 @@ def main(argv=None) -> int:
     args = ap.parse_args(argv)
 
     try:
-        from agvpaper.keypoints import improved_astar
+        from agvpaper.planning.keypoints import improved_astar
     except ImportError:  # written by another part of the project; the benchmark works without it
         improved_astar = None
-    from agvpaper.artefacts.nb06_aco import map_queries, planner_variants
+    from agvpaper.paper.artefacts.nb06_aco import map_queries, planner_variants
 
     options = planner_variants()["table2"]  # the Table 2 / Table 3 notebooks' A* per query
 

@@ -1,4 +1,4 @@
-"""Benchmark: agvpaper.astar against networkx and python-pathfinding.
+"""Benchmark: agvpaper.planning.astar against networkx and python-pathfinding.
 
 Same inputs for every library: the 20x20 canonical map (both orientations) with the paper's
 two queries, and every Moving AI map in data/movingai/ with an evenly spaced sample of its
@@ -27,22 +27,22 @@ def main(argv=None) -> int:
     args = ap.parse_args(argv)
 
     planners = {
-        "agvpaper.astar": _peers.ours("euclidean"),
-        "agvpaper.astar(octile)": _peers.ours("octile"),
+        "agvpaper.planning.astar": _peers.ours("euclidean"),
+        "agvpaper.planning.astar(octile)": _peers.ours("octile"),
         "networkx.astar_path": _peers.networkx_astar(),
         "pathfinding.AStarFinder": _peers.pathfinding_astar(),
     }
     benches = _peers.paper_maps() + _peers.movingai_maps(per_map=args.per_map)
-    rows = _peers.run(benches, planners, reference="agvpaper.astar", progress=lambda m: print(m, file=sys.stderr))
-    table, df = _peers.summarize(rows, ours_name="agvpaper.astar")
+    rows = _peers.run(benches, planners, reference="agvpaper.planning.astar", progress=lambda m: print(m, file=sys.stderr))
+    table, df = _peers.summarize(rows, ours_name="agvpaper.planning.astar")
     import pandas as pd
 
     with pd.option_context("display.width", 200, "display.max_rows", 500):
         print(table.to_string(index=False, float_format=lambda v: f"{v:.3f}"))
-    scen = df[df.optimal.notna() & (df.library == "agvpaper.astar")]
+    scen = df[df.optimal.notna() & (df.library == "agvpaper.planning.astar")]
     if len(scen):
         print(f"\nagvpaper.astar vs .scen optimal length: max |diff| = {abs(scen.length - scen.optimal).max():.2e}")
-    slower = table[(table.library != "agvpaper.astar") & (table.library.str.startswith("agvpaper") == False)]  # noqa: E712
+    slower = table[(table.library != "agvpaper.planning.astar") & (table.library.str.startswith("agvpaper") == False)]  # noqa: E712
     bad = slower[slower.ratio_to_ours < 1.0]
     print("\ntarget (faster than networkx and python-pathfinding on every map):", "MET" if bad.empty else "NOT MET")
     if not bad.empty:

@@ -1,4 +1,4 @@
-"""Benchmark: agvpaper.astar and improved_astar against networkx, python-pathfinding,
+"""Benchmark: agvpaper.planning.astar and improved_astar against networkx, python-pathfinding,
 pyastar2d, tcod and scipy's csgraph Dijkstra.
 
 Inputs: the 20x20 maps with the paper's two queries, a seeded random 512x512 map with 20 %
@@ -30,8 +30,8 @@ def main(argv=None) -> int:
     args = ap.parse_args(argv)
 
     planners = {
-        "agvpaper.astar": _peers.ours("euclidean"),
-        "agvpaper.astar(octile)": _peers.ours("octile"),
+        "agvpaper.planning.astar": _peers.ours("euclidean"),
+        "agvpaper.planning.astar(octile)": _peers.ours("octile"),
         "agvpaper.improved_astar": _peers.ours_improved(),
         "scipy.csgraph.dijkstra": _peers.scipy_dijkstra(),
         "tcod.Pathfinder(no-cut)": _peers.tcod_no_corner_cutting(),
@@ -43,7 +43,7 @@ def main(argv=None) -> int:
         planners["pathfinding.AStarFinder"] = _peers.pathfinding_astar()
     benches = _peers.paper_maps() + [_peers.random_map(512, 0.2, seed=0)] + _peers.movingai_maps(per_map=args.per_map)
     rows = _peers.run(benches, planners, reference="scipy.csgraph.dijkstra", progress=lambda m: print(m, file=sys.stderr))
-    table, df = _peers.summarize(rows, ours_name="agvpaper.astar")
+    table, df = _peers.summarize(rows, ours_name="agvpaper.planning.astar")
     import pandas as pd
 
     with pd.option_context("display.width", 200, "display.max_rows", 500):

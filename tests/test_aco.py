@@ -6,7 +6,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from agvpaper import DIRECTIONS, GridMap, InvalidQueryError, NoPathError, astar, path_metrics
-from agvpaper.aco import OPPOSITE, AcoResult, aco, deposit, heuristic_eta, neighbour_table
+from agvpaper.planning.aco import OPPOSITE, AcoResult, aco, deposit, heuristic_eta, neighbour_table
 
 from ._grids import grid_queries
 
@@ -268,7 +268,7 @@ def test_grid_must_be_a_gridmap():
         aco([[0, 0]], (0, 0), (1, 0))
 
 
-# --- the notebook's tables (agvpaper.artefacts.nb06_aco) ---------------------------------------
+# --- the notebook's tables (agvpaper.paper.artefacts.nb06_aco) ---------------------------------------
 
 
 def _fake_runs():
@@ -281,7 +281,7 @@ def _fake_runs():
 
 
 def test_sweep_summary_by_hand():
-    from agvpaper.artefacts.nb06_aco import sweep_summary
+    from agvpaper.paper.artefacts.nb06_aco import sweep_summary
 
     s = sweep_summary(_fake_runs()).iloc[0]
     # mean 11, sample std sqrt(((10-11)^2 + (12-11)^2) / 1) = sqrt2
@@ -292,8 +292,8 @@ def test_sweep_summary_by_hand():
 def test_claims_signs_and_percentages_by_hand():
     import pandas as pd
 
-    from agvpaper.artefacts.nb06_aco import claims_frame
-    from agvpaper.reported import reported_value
+    from agvpaper.paper.artefacts.nb06_aco import claims_frame
+    from agvpaper.paper.reported import reported_value
 
     planners = pd.DataFrame(dict(map=["m"], query=["q2"], variant=["table2"], moves=["8-connected A*"],
                                  algorithm=["improved"], nodes=[3], length=[9.9], turns=[3]))
@@ -312,7 +312,7 @@ def test_claims_signs_and_percentages_by_hand():
 
 
 def test_map_queries():
-    from agvpaper.artefacts.nb06_aco import map_queries
+    from agvpaper.paper.artefacts.nb06_aco import map_queries
 
     assert map_queries("canonical_aco_20x20_top") == ("q1", "q2")
     assert map_queries("paper_reconstructed_q2") == ("q2",)

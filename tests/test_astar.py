@@ -7,7 +7,7 @@ from hypothesis import strategies as st
 from scipy.sparse.csgraph import dijkstra
 
 from agvpaper import GridMap, InvalidQueryError, NoPathError, astar, path_metrics, read_movingai_map, read_movingai_scenarios
-from agvpaper.paths import movingai_dir
+from agvpaper.paper.locations import movingai_dir
 
 from ._grids import grid_graph, grid_queries
 

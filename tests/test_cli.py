@@ -4,7 +4,7 @@ import sys
 import pytest
 
 from agvpaper.__main__ import main
-from agvpaper.paths import maps_dir
+from agvpaper.paper.locations import maps_dir
 
 
 def test_plan_prints_metrics(capsys):
@@ -40,7 +40,7 @@ def test_module_entry_point_runs_without_traceback(tmp_path):
 
 
 def test_reproduce_list_names_every_artefact(capsys):
-    from agvpaper.reproduce import all_artefacts
+    from agvpaper.paper.registry import all_artefacts
 
     assert main(["reproduce", "--list"]) == 0
     out = capsys.readouterr().out

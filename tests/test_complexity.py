@@ -1,4 +1,4 @@
-"""Tests of agvpaper.complexity: the paper's Eqs. 22-24 and the log-log slope fit."""
+"""Tests of agvpaper.paper.complexity: the paper's Eqs. 22-24 and the log-log slope fit."""
 
 import math
 
@@ -7,7 +7,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from agvpaper.complexity import (
+from agvpaper.paper.complexity import (
     PAPER_NC,
     fit_loglog_slope,
     t_ant,
@@ -145,10 +145,10 @@ def test_fit_bad_input(n, t, msg):
         fit_loglog_slope(n, t)
 
 
-# --- random maps and the sweep (agvpaper.sweep) ---------------------------------------------
+# --- random maps and the sweep (agvpaper.paper.sweep) ---------------------------------------------
 
 from agvpaper import InvalidQueryError, astar  # noqa: E402
-from agvpaper.sweep import SWEEP_COLUMNS, random_square_map, sweep_astar  # noqa: E402
+from agvpaper.paper.sweep import SWEEP_COLUMNS, random_square_map, sweep_astar  # noqa: E402
 
 
 @given(size=st.integers(2, 40), density=st.sampled_from([0.0, 0.1, 0.2, 0.3]), seed=st.integers(0, 10_000))
@@ -205,12 +205,12 @@ def test_sweep_dijkstra_expands_every_node_of_an_empty_map():
         assert row["repeats"] == 3 and row["wall_ms"] > 0
 
 
-# --- the notebook's tables on synthetic input (agvpaper.artefacts.nb07_complexity) ----------
+# --- the notebook's tables on synthetic input (agvpaper.paper.artefacts.nb07_complexity) ----------
 
 def test_slopes_frame_recovers_synthetic_exponents():
     import pandas as pd
 
-    from agvpaper.artefacts.nb07_complexity import slopes_frame
+    from agvpaper.paper.artefacts.nb07_complexity import slopes_frame
 
     sizes = np.array([64, 128, 256, 512])
     n = sizes**2
@@ -229,8 +229,8 @@ def test_slopes_frame_recovers_synthetic_exponents():
 def test_table4_frame_ratios_use_reported_seconds():
     import pandas as pd
 
-    from agvpaper.artefacts.nb07_complexity import table4_frame
-    from agvpaper.reported import reported_value
+    from agvpaper.paper.artefacts.nb07_complexity import table4_frame
+    from agvpaper.paper.reported import reported_value
 
     t = pd.DataFrame([
         dict(map="m", query="q1", algorithm="improved", found=1.0, wall_ms=2.0),

@@ -1,4 +1,4 @@
-"""Tests of agvpaper.geometry: Eqs. 4-15 in exact arithmetic and the two line-of-sight tests."""
+"""Tests of agvpaper.planning.geometry: Eqs. 4-15 in exact arithmetic and the two line-of-sight tests."""
 
 from __future__ import annotations
 
@@ -10,7 +10,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from agvpaper import GridMap, InvalidQueryError
-from agvpaper.geometry import (
+from agvpaper.planning.geometry import (
     blocking_cells,
     cell_vertices,
     collinear,
@@ -335,7 +335,7 @@ def test_line_of_sight_on_a_large_map_does_not_overflow():
 
 
 def test_obstacle_corners_on_segment_hand_case():
-    from agvpaper.geometry import obstacle_corners_on_segment
+    from agvpaper.planning.geometry import obstacle_corners_on_segment
 
     g = GridMap.from_rectangles(4, 4, [(1, 1, 1, 1), (2, 2, 1, 1)])
     # (3.5, 0.5) -> (0.5, 3.5): the line x + y = 4 meets the lattice points (3, 1), (2, 2), (1, 3);
@@ -346,7 +346,7 @@ def test_obstacle_corners_on_segment_hand_case():
 
 @given(grid_and_segment())
 def test_safe_minus_paper_is_explained_by_corners(gs):
-    from agvpaper.geometry import obstacle_corners_on_segment
+    from agvpaper.planning.geometry import obstacle_corners_on_segment
 
     g, a, c = gs
     if g.is_blocked(a) or g.is_blocked(c):

@@ -1,4 +1,4 @@
-"""Tests of agvpaper.keypoints: the Fig. 7 loop, its complete mode, and improved_astar."""
+"""Tests of agvpaper.planning.keypoints: the Fig. 7 loop, its complete mode, and improved_astar."""
 
 from __future__ import annotations
 
@@ -10,8 +10,8 @@ from hypothesis import assume, given
 from hypothesis import strategies as st
 
 from agvpaper import GridMap, InvalidQueryError, NoPathError, astar, path_metrics
-from agvpaper.geometry import line_of_sight
-from agvpaper.keypoints import ImprovedResult, improved_astar, key_point_trace, select_key_points
+from agvpaper.planning.geometry import line_of_sight
+from agvpaper.planning.keypoints import ImprovedResult, improved_astar, key_point_trace, select_key_points
 
 # Grazing map (rows y = 0, 1, 2; obstacle (2, 1), square [2, 3] x [1, 2]):
 #   y=2  . . . .

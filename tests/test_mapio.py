@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from agvpaper import MapFormatError, read_map, read_movingai_map, read_movingai_scenarios, write_map
-from agvpaper.paths import maps_dir, movingai_dir
+from agvpaper.paper.locations import maps_dir, movingai_dir
 
 
 def _w(tmp_path, name, text, mode="w"):

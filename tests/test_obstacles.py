@@ -1,4 +1,4 @@
-"""Tests of agvpaper.obstacles (Sec. 4.1, Fig. 10)."""
+"""Tests of agvpaper.planning.obstacles (Sec. 4.1, Fig. 10)."""
 
 from __future__ import annotations
 
@@ -8,7 +8,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from agvpaper import GridMap, InvalidQueryError
-from agvpaper.obstacles import obstacle_rectangles, standardize_obstacles
+from agvpaper.planning.obstacles import obstacle_rectangles, standardize_obstacles
 
 from ._grids import grids
 
@@ -153,7 +153,7 @@ def test_single_pass_margin_zero_is_box_union(g, connectivity):
 
 # --- path_clearance -------------------------------------------------------------------------------
 
-from agvpaper.obstacles import path_clearance  # noqa: E402
+from agvpaper.planning.obstacles import path_clearance  # noqa: E402
 
 CENTRE = GridMap([[0, 0, 0, 0], [0, 1, 0, 0], [0, 0, 0, 0], [0, 0, 0, 0]])  # cell (1, 1) blocked
 

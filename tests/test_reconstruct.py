@@ -1,4 +1,4 @@
-"""Tests of agvpaper.reconstruct: the search, its objective, the committed maps and the bounds."""
+"""Tests of agvpaper.paper.reconstruct: the search, its objective, the committed maps and the bounds."""
 
 from __future__ import annotations
 
@@ -10,10 +10,10 @@ import pytest
 from hypothesis import given, strategies as st
 
 from agvpaper import GridMap, read_map
-from agvpaper.metrics import PathMetrics
-from agvpaper.obstacles import standardize_obstacles
-from agvpaper.paths import results_dir
-from agvpaper.reconstruct import (
+from agvpaper.planning.metrics import PathMetrics
+from agvpaper.planning.obstacles import standardize_obstacles
+from agvpaper.paper.locations import results_dir
+from agvpaper.paper.reconstruct import (
     ALGORITHMS,
     METRICS,
     OBJECTIVE_TABLE,
@@ -31,7 +31,7 @@ from agvpaper.reconstruct import (
     search,
     segment_multisets,
 )
-from agvpaper.reported import reported_value
+from agvpaper.paper.reported import reported_value
 
 
 def test_search_is_deterministic_for_a_seed():
@@ -146,9 +146,9 @@ def test_committed_maps_give_the_cached_metrics():
 
 # --- all shortest paths: DAG, exact turn range, key points over every path ---------------------
 from agvpaper import astar  # noqa: E402
-from agvpaper.metrics import path_metrics  # noqa: E402
-from agvpaper.reconstruct import bend_seed_layout, key_point_polylines, polyline_distance, targeted_search  # noqa: E402
-from agvpaper.shortest_paths import (  # noqa: E402
+from agvpaper.planning.metrics import path_metrics  # noqa: E402
+from agvpaper.paper.reconstruct import bend_seed_layout, key_point_polylines, polyline_distance, targeted_search  # noqa: E402
+from agvpaper.paper.shortest_paths import (  # noqa: E402
     keypoint_range_of_shortest_paths,
     shortest_path_dag,
     shortest_paths,
@@ -275,8 +275,8 @@ def test_polyline_distance_is_zero_on_own_key_points():
 def test_staircase_requirements_blockers_make_the_loop_keep_the_key_points():
     # Outside truth: the real Fig. 7 loop (select_key_points) on a grid with one blocker per
     # requirement keeps exactly the wanted key points, and without the blockers it does not.
-    from agvpaper.keypoints import select_key_points
-    from agvpaper.reconstruct import staircase_requirements
+    from agvpaper.planning.keypoints import select_key_points
+    from agvpaper.paper.reconstruct import staircase_requirements
 
     cases = [
         ([(0, 0), (0, 1), (0, 2), (1, 2), (2, 2)], [(0, 0), (0, 2), (2, 2)]),
@@ -292,7 +292,7 @@ def test_staircase_requirements_blockers_make_the_loop_keep_the_key_points():
 
 
 def test_staircase_competitors_by_hand():
-    from agvpaper.reconstruct import staircase_competitors
+    from agvpaper.paper.reconstruct import staircase_competitors
 
     # (1, 1)'s other neighbour (0, 1) is as far from the goal (1, 1) as its predecessor (1, 0): a tie
     assert staircase_competitors([(0, 0), (1, 0), (1, 1)], (1, 1)) == ([], [(0, 1)])
@@ -303,7 +303,7 @@ def test_staircase_competitors_by_hand():
 
 
 def test_staircase_search_regenerates_the_committed_q1_map():
-    from agvpaper.reconstruct import staircase_search
+    from agvpaper.paper.reconstruct import staircase_search
 
     r = staircase_search("q1")
     assert r.objective == 0.0

@@ -1,4 +1,4 @@
-"""Tests of agvpaper.rotation (Sec. 3.3, Eqs. 16-18, Table 1).
+"""Tests of agvpaper.planning.rotation (Sec. 3.3, Eqs. 16-18, Table 1).
 
 The geometric truth used here is independent of the module: the argument of the complex
 number (C - B) / (B - A) is the signed turn from heading AB to heading BC (positive = left,
@@ -15,7 +15,7 @@ from hypothesis import assume, given
 from hypothesis import strategies as st
 
 from agvpaper import InvalidQueryError, path_metrics
-from agvpaper.rotation import (
+from agvpaper.planning.rotation import (
     ALPHA_CONVENTIONS,
     GRID_HEADINGS,
     TABLE1,
@@ -208,7 +208,7 @@ def _table_right_set(alpha_convention, y_up):
     return right, norow, {(r.heading_in, r.heading_out) for r in turns.itertuples()}
 
 
-# Derived by hand (see the module docstring of agvpaper.rotation): with alpha = atan2 and y up,
+# Derived by hand (see the module docstring of agvpaper.planning.rotation): with alpha = atan2 and y up,
 # a turn between two headings in the same half-plane (y >= 0 or y < 0) has the opposite
 # direction of the one printed (cases 1, 4, 5, 8). A turn from the upper to the lower half
 # (case 3; case 7 cannot occur since then alpha1 >= 0 > alpha2) or from the lower to the upper

@@ -56,7 +56,7 @@ from typing import Sequence
 
 import numpy as np
 
-from .errors import InvalidQueryError
+from ..errors import InvalidQueryError
 
 __all__ = [
     "Turn",

@@ -19,8 +19,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import _astar_kernel as _k
-from .errors import InvalidQueryError, NoPathError
-from .grid import Cell, GridMap
+from ..errors import InvalidQueryError, NoPathError
+from ..grid import Cell, GridMap
 
 __all__ = ["astar", "PlanResult", "SearchEvent", "DIRECTIONS", "HEURISTICS", "TIE_BREAKS"]
 

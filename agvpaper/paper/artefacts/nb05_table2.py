@@ -1,11 +1,11 @@
 """Notebook 05 (Sec. 4.2): Table 2 and Fig. 11, A* against the improved A*, on the canonical map
-and on the reconstructed paper maps (:mod:`agvpaper.reconstruct`)."""
+and on the reconstructed paper maps (:mod:`agvpaper.paper.reconstruct`)."""
 
 from __future__ import annotations
 
-from ..figures import save_figure, save_table
-from ..mapio import read_map
-from ..paths import maps_dir, results_dir
+from ..registry import save_figure, save_table
+from ...mapio import read_map
+from ..locations import maps_dir, results_dir
 from ..reconstruct import (
     ALGORITHMS,
     METRICS,
@@ -21,7 +21,7 @@ from ..reconstruct import (
     reconstruct_paper_maps,
     reconstructed_map_path,
 )
-from ..reproduce import Artefact, figure_builder
+from ..registry import Artefact, figure_builder
 
 __all__ = [
     "CANONICAL_MAP",
@@ -121,7 +121,7 @@ def fig11_astar_vs_improved(save: bool = True):
     and the reconstructed maps (rows), in the paper's axes (x right, y up, 0..20)."""
     import matplotlib.pyplot as plt
 
-    from ..plotting import plot_cells_path, plot_grid
+    from ...plotting import plot_cells_path, plot_grid
 
     pl = plans()
     envs = [e for e, _ in environments()]
@@ -153,7 +153,7 @@ SEGMENTS_TABLE = "reconstruction-segments"
 
 def segments_frame(save: bool = True):
     """Every multiset of integer segment vectors that a key-point path with the paper's node
-    count could be made of, for each query (:func:`agvpaper.reconstruct.segment_multisets`,
+    count could be made of, for each query (:func:`agvpaper.paper.reconstruct.segment_multisets`,
     monotone vectors; CSV ``reconstruction-segments``). Takes ~10 s, so it is cached with the
     maps and rewritten only by ``reproduce --rerun``."""
     import pandas as pd
@@ -181,10 +181,10 @@ CANONICAL_RANGE_TABLE = "reconstruction-canonical-range"
 
 def canonical_range_frame(save: bool = True):
     """What ANY optimal A* could report on the canonical map: for each query (with its
-    :data:`~agvpaper.reconstruct.VARIANTS` move set), the exact least and most turns over all
-    shortest paths (:func:`~agvpaper.shortest_paths.turn_range_of_shortest_paths`) and the range of
+    :data:`~agvpaper.paper.reconstruct.VARIANTS` move set), the exact least and most turns over all
+    shortest paths (:func:`~agvpaper.paper.shortest_paths.turn_range_of_shortest_paths`) and the range of
     the improved A* (paper line of sight and loop) run on every one of them
-    (:func:`~agvpaper.shortest_paths.keypoint_range_of_shortest_paths`), beside the paper's numbers
+    (:func:`~agvpaper.paper.shortest_paths.keypoint_range_of_shortest_paths`), beside the paper's numbers
     and whether they are attainable (CSV ``reconstruction-canonical-range``; ~1 s)."""
     import pandas as pd
 
@@ -240,9 +240,9 @@ def safe_test_frame(save: bool = True):
     obstacles)."""
     import pandas as pd
 
-    from ..geometry import line_of_sight
-    from ..keypoints import select_key_points
-    from ..metrics import path_metrics
+    from ...planning.geometry import line_of_sight
+    from ...planning.keypoints import select_key_points
+    from ...planning.metrics import path_metrics
 
     rows = []
     for (env, q), (stem, g, res) in plans().items():

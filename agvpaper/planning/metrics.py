@@ -8,7 +8,7 @@ from typing import Sequence
 
 import numpy as np
 
-from .errors import InvalidQueryError
+from ..errors import InvalidQueryError
 
 __all__ = ["PathMetrics", "path_metrics"]
 

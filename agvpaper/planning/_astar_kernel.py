@@ -1,7 +1,7 @@
-"""The compiled core of :func:`agvpaper.astar.astar` (numba, nopython mode).
+"""The compiled core of :func:`agvpaper.planning.astar.astar` (numba, nopython mode).
 
 This is the only implementation of the search: the public function validates the query,
-calls :func:`search`, and turns its arrays into a :class:`~agvpaper.astar.PlanResult`. The
+calls :func:`search`, and turns its arrays into a :class:`~agvpaper.planning.astar.PlanResult`. The
 open table is a binary heap kept in flat arrays (lazy deletion: an entry whose node has since
 been closed, or reached more cheaply, is skipped when popped). Setting the environment
 variable ``NUMBA_DISABLE_JIT=1`` runs the very same code as plain Python.

@@ -15,7 +15,7 @@ Settings:
 * A* and improved A*, in two variants (:func:`planner_variants`):
 
   - ``"table2"``: exactly what the Table 2 notebook (05) uses, per query
-    (:data:`agvpaper.reconstruct.VARIANTS`: q1 4-connected, q2 8-connected with corner
+    (:data:`agvpaper.paper.reconstruct.VARIANTS`: q1 4-connected, q2 8-connected with corner
     cutting; the paper's line-of-sight test and Fig. 7 loop as printed), so our Table 3 rows of
     A* and improved A* are our Table 2 rows;
   - ``"same-moves"``: A* with the ant colony's move rule (8-connected, corner cutting), same
@@ -33,17 +33,17 @@ from pathlib import Path
 
 import numpy as np
 
-from ..aco import aco
-from ..astar import astar
-from ..errors import AgvPaperError
-from ..figures import save_figure, save_table
-from ..grid import GridMap, cell_centre
-from ..mapio import read_map
-from ..metrics import path_metrics
-from ..paths import maps_dir, results_dir
-from ..plotting import plot_cells_path, plot_grid, plot_path
+from ...planning.aco import aco
+from ...planning.astar import astar
+from ...errors import AgvPaperError
+from ..registry import save_figure, save_table
+from ...grid import GridMap, cell_centre
+from ...mapio import read_map
+from ...planning.metrics import path_metrics
+from ..locations import maps_dir, results_dir
+from ...plotting import plot_cells_path, plot_grid, plot_path
 from ..reported import queries, reported_value
-from ..reproduce import Artefact, figure_builder
+from ..registry import Artefact, figure_builder
 
 __all__ = [
     "SWEEP_SEEDS",
@@ -132,7 +132,7 @@ def _path_cells(text: str) -> list[tuple[int, int]]:
 
 
 def run_seed_sweep(seeds=SWEEP_SEEDS, maps: dict[str, GridMap] | None = None, **aco_options):
-    """Run :func:`agvpaper.aco.aco` for every map, paper query and seed.
+    """Run :func:`agvpaper.planning.aco.aco` for every map, paper query and seed.
 
     Returns
     -------
@@ -225,7 +225,7 @@ def planner_rows(maps: dict[str, GridMap] | None = None):
     improved A*) and the A* options (``moves``)."""
     import pandas as pd
 
-    from ..keypoints import improved_astar
+    from ...planning.keypoints import improved_astar
 
     maps = comparison_maps() if maps is None else maps
     cells = queries()

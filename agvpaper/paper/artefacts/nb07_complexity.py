@@ -1,7 +1,7 @@
 """Notebook 07 (Sec. 4.3): Fig. 13 from the paper's formulas, the measured scaling behind it,
 and Table 4 (calculation times) side by side with ours.
 
-Everything here reads the cached CSVs of :mod:`agvpaper.sweep` (``complexity_sweep.csv``,
+Everything here reads the cached CSVs of :mod:`agvpaper.paper.sweep` (``complexity_sweep.csv``,
 ``table4_timings.csv``); ``python -m agvpaper reproduce --rerun`` recomputes them.
 """
 
@@ -10,9 +10,9 @@ from __future__ import annotations
 import numpy as np
 
 from ..complexity import PAPER_NC, fit_loglog_slope, t_ant, t_astar, t_heap_astar, t_improved_astar
-from ..figures import save_figure, save_table
-from ..paths import results_dir
-from ..reproduce import Artefact, figure_builder
+from ..registry import save_figure, save_table
+from ..locations import results_dir
+from ..registry import Artefact, figure_builder
 from ..sweep import load_sweep, load_table4_timings, rerun_sweep, rerun_table4_timings
 
 __all__ = [
@@ -106,7 +106,7 @@ def table4_frame(timings=None):
     """Table 4 side by side: paper's MATLAB seconds and ours, with the ACO / improved ratios.
 
     One row per map and query; a reconstructed map (``paper_reconstructed_*``) only for the
-    query it was reconstructed for (:func:`agvpaper.artefacts.nb06_aco.map_queries`). The
+    query it was reconstructed for (:func:`agvpaper.paper.artefacts.nb06_aco.map_queries`). The
     paper's seconds and its "shortened about 93 % / 97 %" come from ``data/paper/reported.csv``;
     ours are the medians in ``table4_timings.csv``.
     """

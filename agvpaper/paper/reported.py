@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from functools import lru_cache
 
-from .paths import paper_dir
+from .locations import paper_dir
 
 __all__ = ["reported", "reported_value", "queries"]
 

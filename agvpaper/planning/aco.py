@@ -7,7 +7,7 @@ follows them step by step:
 
 * every edge ``(u, v)`` between 8-neighbouring free cells carries pheromone ``Tau``, initially
   ``tau0 = 8``; it is stored per *directed* edge as an array of shape ``(n_cells, 8)``, column
-  ``k`` being the move :data:`agvpaper.astar.DIRECTIONS` ``[k]``;
+  ``k`` being the move :data:`agvpaper.planning.astar.DIRECTIONS` ``[k]``;
 * the heuristic of cell ``v`` is ``Eta(v) = 1 / d(v, goal)``, the Euclidean distance between
   the cell centres, and ``Eta(goal) = 100``;
 * in each of ``iterations`` rounds, ``ants`` ants start at ``start`` with a tabu list holding
@@ -27,7 +27,7 @@ zeroed just before; the walk it performs is the one described above.
 
 Moves cost 1 (straight) and ``sqrt(2)`` (diagonal). The canonical program allows a diagonal
 move whenever both end cells are free, i.e. it *cuts corners*; ``corner_cutting=True`` is
-therefore the default here (unlike :func:`agvpaper.astar.astar`, whose default is False);
+therefore the default here (unlike :func:`agvpaper.planning.astar.astar`, whose default is False);
 ``corner_cutting=False`` forbids a diagonal past a blocked cell, the rule of ``astar``.
 
 Vectorization: all ants of a round step together; numpy masks mark the ants still walking (dead
@@ -46,7 +46,7 @@ pheromone is 0 while another's is not) are never chosen. If every candidate of a
 pheromone exactly 0 (only possible with ``rho = 1`` or after Tau underflows to 0, when the
 MATLAB program would divide 0 by 0), the pheromone factor is taken as equal for all candidates
 and the choice is by ``Eta^beta`` alone. Ties need no rule: equal weights get equal shares of
-the wheel, in the order of :data:`~agvpaper.astar.DIRECTIONS` (the MATLAB program orders them by
+the wheel, in the order of :data:`~agvpaper.planning.astar.DIRECTIONS` (the MATLAB program orders them by
 cell number; with a different random stream the order does not change the distribution).
 """
 
@@ -61,8 +61,8 @@ from typing import Sequence
 import numpy as np
 
 from .astar import DIRECTIONS
-from .errors import InvalidQueryError, NoPathError
-from .grid import Cell, GridMap
+from ..errors import InvalidQueryError, NoPathError
+from ..grid import Cell, GridMap
 from .metrics import PathMetrics, path_metrics
 
 __all__ = ["aco", "AcoResult", "deposit", "neighbour_table", "heuristic_eta", "OPPOSITE", "ETA_GOAL"]

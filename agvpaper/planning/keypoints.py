@@ -15,7 +15,7 @@ The Fig. 7 loop (``mode="paper"``), with 1-based labels ``P1 .. Pn`` of the curr
 
 Collinearity is the exact integer cross product of the cells (the same as that of their
 centres), not the slope comparison of Eqs. 4-5; the obstacle test is
-:func:`agvpaper.geometry.line_of_sight` in the chosen mode.
+:func:`agvpaper.planning.geometry.line_of_sight` in the chosen mode.
 
 The loop never steps back: after ``P(i+1)`` is deleted at step 4, ``P(i-1), P(i), P(i+1)``
 can have become collinear, and that triple is never looked at again. The result then keeps a
@@ -42,7 +42,7 @@ cutting, and does not with ``corner_cutting=True``).
 The loop tests only the segments it creates; an A* step it keeps is kept as it is. With
 ``corner_cutting=True`` A* itself may step diagonally past an obstacle corner, so a key-point
 segment made of such steps can fail the ``"safe"`` test; use ``corner_cutting=False`` (the
-:func:`agvpaper.astar` default) with ``"safe"``.
+:func:`agvpaper.planning.astar` default) with ``"safe"``.
 """
 
 from __future__ import annotations
@@ -53,9 +53,9 @@ import numpy as np
 from numba import njit
 
 from .astar import PlanResult, astar
-from .errors import InvalidQueryError
+from ..errors import InvalidQueryError
 from .geometry import _segment_blocked, check_line_of_sight_mode
-from .grid import Cell, GridMap, as_cell
+from ..grid import Cell, GridMap, as_cell
 from .metrics import PathMetrics, path_metrics
 
 __all__ = [
@@ -275,7 +275,7 @@ def select_key_points(grid: GridMap, path, *, line_of_sight: str = "safe", mode:
         point where the path turns back on itself (or repeats a point) counts as collinear
         and is deleted, which changes the polyline. A* paths never do this.
     line_of_sight : {"safe", "paper"}
-        The obstacle test of step 4 (:func:`agvpaper.geometry.line_of_sight`). ``"safe"``
+        The obstacle test of step 4 (:func:`agvpaper.planning.geometry.line_of_sight`). ``"safe"``
         (default) refuses a segment that touches an obstacle's closed square, corners
         included; ``"paper"`` refuses only a segment that strictly crosses an obstacle's
         diagonal (Eqs. 12-15). The paper's tables are reproduced with ``"paper"``.
@@ -336,7 +336,7 @@ def key_point_trace(grid: GridMap, path, *, line_of_sight: str = "safe", mode: s
 
 def improved_astar(grid: GridMap, start, goal, *, line_of_sight: str = "safe", mode: str = "complete",
                    **astar_options) -> ImprovedResult:
-    """The paper's improved A*: :func:`agvpaper.astar` and then :func:`select_key_points`.
+    """The paper's improved A*: :func:`agvpaper.planning.astar` and then :func:`select_key_points`.
 
     Parameters
     ----------
@@ -348,7 +348,7 @@ def improved_astar(grid: GridMap, start, goal, *, line_of_sight: str = "safe", m
         reproduction of the paper's tables uses ``line_of_sight="paper"``).
     **astar_options
         ``connectivity``, ``corner_cutting``, ``heuristic``, ``tie_break``, ``trace`` of
-        :func:`agvpaper.astar`.
+        :func:`agvpaper.planning.astar`.
 
     Returns
     -------

@@ -9,7 +9,7 @@ The search
 A map is a *layout*: a tuple of axis-aligned obstacle rectangles ``(x, y, w, h)`` of cells on
 a 20x20 grid (Sec. 4.1's standardized obstacles). Two rectangles never touch, not even at a
 corner, so every 8-connected obstacle region of the map is one filled rectangle and
-:func:`agvpaper.obstacles.standardize_obstacles` leaves the map unchanged. The start and goal
+:func:`agvpaper.planning.obstacles.standardize_obstacles` leaves the map unchanged. The start and goal
 cells of both queries are kept free. :func:`search` is simulated annealing with random
 restarts over such layouts (moves: shift, grow or shrink one rectangle, add, remove or replace
 one), driven by one :class:`numpy.random.Generator` built from the seed, so the same seed
@@ -38,8 +38,8 @@ from typing import Iterable, Mapping, Sequence
 
 import numpy as np
 
-from .errors import InvalidQueryError, NoPathError
-from .grid import GridMap
+from ..errors import InvalidQueryError, NoPathError
+from ..grid import GridMap
 
 __all__ = [
     "QueryVariant",
@@ -89,9 +89,9 @@ class QueryVariant:
     Attributes
     ----------
     connectivity, corner_cutting, tie_break
-        Passed to :func:`agvpaper.astar`.
+        Passed to :func:`agvpaper.planning.astar`.
     line_of_sight, mode
-        Passed to :func:`agvpaper.keypoints.select_key_points` (the paper's obstacle test of
+        Passed to :func:`agvpaper.planning.keypoints.select_key_points` (the paper's obstacle test of
         Eqs. 12-15 and the Fig. 7 loop as printed).
     """
 
@@ -216,7 +216,7 @@ def evaluate(grid: GridMap, queries: Iterable[str] = ("q1", "q2"),
     Returns ``{query: {"astar": PathMetrics, "improved": PathMetrics, "result": ImprovedResult}}``
     or ``{query: None}`` for a query with no path.
     """
-    from .keypoints import improved_astar
+    from ..planning.keypoints import improved_astar
 
     variants = VARIANTS if variants is None else variants
     cells = query_cells() if cells is None else cells
@@ -244,7 +244,7 @@ def objective_terms(measured: Mapping[str, Mapping | None], targets: Mapping[str
 
     Examples
     --------
-    >>> from agvpaper.metrics import PathMetrics
+    >>> from agvpaper.planning.metrics import PathMetrics
     >>> tg = {"q": {"astar": {"nodes": 3, "length": 2.0, "turns": 1},
     ...             "improved": {"nodes": 2, "length": 1.414, "turns": 0}}}
     >>> ours = {"q": {"astar": PathMetrics(3, 2.0, 1), "improved": PathMetrics(2, 2 ** 0.5, 0)}}
@@ -552,9 +552,9 @@ def polyline_distance(measured: Mapping[str, Mapping | None], polylines: Mapping
 
     Examples
     --------
-    >>> from agvpaper import GridMap
+    >>> from agvpaper import GridMap, improved_astar
     >>> g = GridMap.empty(3, 3)
-    >>> ev = {"q": {"result": __import__("agvpaper").keypoints.improved_astar(g, (0, 0), (2, 2))}}
+    >>> ev = {"q": {"result": improved_astar(g, (0, 0), (2, 2))}}
     >>> polyline_distance(ev, {"q": [(0, 0), (2, 2)]}), polyline_distance(ev, {"q": [(0, 0), (2, 1), (2, 2)]})
     (0.0, 2.0)
     """
@@ -682,7 +682,7 @@ def _staircase_moves(a: int, b: int):
 def _diagonal_crossed(a, c) -> list[tuple[int, int]]:
     """The cells whose diagonals the segment between the centres of ``a`` and ``c`` strictly
     crosses: the cells an obstacle in which makes the paper's test (Eqs. 12-15) refuse it."""
-    from .geometry import _hits_paper
+    from ..planning.geometry import _hits_paper
 
     X0, Y0, X1, Y1 = 2 * a[0] + 1, 2 * a[1] + 1, 2 * c[0] + 1, 2 * c[1] + 1
     return [(ox, oy) for oy in range(min(a[1], c[1]), max(a[1], c[1]) + 1)
@@ -984,16 +984,16 @@ class ReconstructionPlan:
 
     def describe(self) -> str:
         if self.method == "staircase":
-            return ("agvpaper.reconstruct.staircase_search (constructive, deterministic: for each exact key-point "
+            return ("agvpaper.paper.reconstruct.staircase_search (constructive, deterministic: for each exact key-point "
                     "polyline and each monotone staircase through it with the paper's A* turn count, the obstacles "
                     "that make the Fig. 7 loop keep exactly those key points and that steer the 4-connected A* "
                     "onto the staircase, as non-touching rectangles)")
         if self.polylines:
-            return ("agvpaper.reconstruct.targeted_search (simulated annealing over non-touching obstacle rectangles, "
+            return ("agvpaper.paper.reconstruct.targeted_search (simulated annealing over non-touching obstacle rectangles, "
                     "seeded with an obstacle inside every bend of, and steered towards, the exact key-point polyline "
                     + "; ".join(f"{q}: " + "-".join(f"({x},{y})" for x, y in pl) for q, pl in self.polylines)
                     + f", weight {self.weight})")
-        return "agvpaper.reconstruct.search (simulated annealing over non-touching obstacle rectangles)"
+        return "agvpaper.paper.reconstruct.search (simulated annealing over non-touching obstacle rectangles)"
 
 
 #: The polyline the q2 map is steered towards: one of :func:`key_point_polylines` ("q2"),
@@ -1012,7 +1012,7 @@ OBJECTIVE_TABLE = "reconstruction-objective"
 
 
 def reconstructed_map_path(stem: str):
-    from .paths import maps_dir
+    from .locations import maps_dir
 
     return maps_dir() / f"{stem}.txt"
 
@@ -1047,8 +1047,8 @@ def reconstruct_paper_maps(plans: Sequence[ReconstructionPlan] = PLANS, *, write
 
     import pandas as pd
 
-    from .figures import save_table
-    from .mapio import write_map
+    from .registry import save_table
+    from ..mapio import write_map
 
     results, frames = [], []
     for p in plans:
@@ -1082,9 +1082,9 @@ def reconstruct_paper_maps(plans: Sequence[ReconstructionPlan] = PLANS, *, write
 def load_reconstructed_maps(plans: Sequence[ReconstructionPlan] = PLANS) -> dict[str, GridMap]:
     """The committed reconstructed maps, ``{stem: GridMap}``, validated: 20x20, query cells free,
     every obstacle region a filled rectangle."""
-    from .errors import MapFormatError
-    from .mapio import read_map
-    from .obstacles import standardize_obstacles
+    from ..errors import MapFormatError
+    from ..mapio import read_map
+    from ..planning.obstacles import standardize_obstacles
 
     cells = query_cells()
     out = {}

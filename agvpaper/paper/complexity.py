@@ -13,7 +13,7 @@ number of map nodes (cells):
   ant walk, ``T = m Nc n (n + 1) / 2``; with ``m = sqrt(n)`` (Eq. 24)
   ``T = Nc (n^(5/2) + n^(3/2)) / 2``, plotted with ``Nc = 100`` in Fig. 13.
 
-These are the paper's models, not ours: a binary-heap A* (:func:`agvpaper.astar.astar`) does
+These are the paper's models, not ours: a binary-heap A* (:func:`agvpaper.planning.astar.astar`) does
 ``O(log n)`` work per push, so its cost is ``O(E log n)`` with ``E <= 8 n`` pushes, i.e.
 ``O(n log n)`` at worst; the notebook ``07`` measures which exponent the runs follow, with
 :func:`fit_loglog_slope`.

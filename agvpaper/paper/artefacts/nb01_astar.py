@@ -4,11 +4,11 @@ from __future__ import annotations
 
 
 
-from ..astar import DIRECTIONS, PlanResult, astar
-from ..figures import save_figure
-from ..grid import GridMap, cell_centre
-from ..plotting import plot_cells_path, plot_grid
-from ..reproduce import Artefact, figure_builder
+from ...planning.astar import DIRECTIONS, PlanResult, astar
+from ..registry import save_figure
+from ...grid import GridMap, cell_centre
+from ...plotting import plot_cells_path, plot_grid
+from ..registry import Artefact, figure_builder
 
 __all__ = ["worked_example_map", "worked_example", "tables_frame", "events_frame", "fig01_children_directions", "fig02_worked_example"]
 

@@ -63,8 +63,8 @@ from typing import Sequence
 import numpy as np
 from numba import njit
 
-from .errors import InvalidQueryError
-from .grid import GridMap, as_cell
+from ..errors import InvalidQueryError
+from ..grid import GridMap, as_cell
 
 __all__ = [
     "LINE_OF_SIGHT_MODES",

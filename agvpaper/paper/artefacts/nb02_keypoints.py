@@ -4,8 +4,8 @@ line-of-sight counterexamples."""
 
 from __future__ import annotations
 
-from ..figures import save_figure, save_table
-from ..geometry import (
+from ..registry import save_figure, save_table
+from ...planning.geometry import (
     blocking_cells,
     cell_vertices,
     cross_z,
@@ -17,13 +17,13 @@ from ..geometry import (
     segments_cross_as_printed,
     segments_cross_strict,
 )
-from ..grid import GridMap, cell_centre
-from ..keypoints import improved_astar, key_point_trace, select_key_points
-from ..mapio import read_map
-from ..metrics import path_metrics
-from ..paths import maps_dir, results_dir
-from ..plotting import plot_cells_path, plot_grid
-from ..reproduce import Artefact, figure_builder
+from ...grid import GridMap, cell_centre
+from ...planning.keypoints import improved_astar, key_point_trace, select_key_points
+from ...mapio import read_map
+from ...planning.metrics import path_metrics
+from ..locations import maps_dir, results_dir
+from ...plotting import plot_cells_path, plot_grid
+from ..registry import Artefact, figure_builder
 
 __all__ = [
     "FIG4_CASES",
@@ -513,8 +513,8 @@ def corner_census(n_queries: int = 2000, seed: int = 0, *, corner_cutting: bool 
     """
     import numpy as np
 
-    from ..astar import astar
-    from ..errors import NoPathError
+    from ...planning.astar import astar
+    from ...errors import NoPathError
 
     rng = np.random.default_rng(seed)
     out = {"queries": 0, "differ (paper vs safe)": 0, "chords": 0, "chords grazing one obstacle": 0,

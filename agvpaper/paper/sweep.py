@@ -1,6 +1,6 @@
 """Measured scaling of A*, improved A* and the ant colony algorithm (Sec. 4.3, Fig. 13, Table 4).
 
-The paper models run time by operation counts (:mod:`agvpaper.complexity`). This module
+The paper models run time by operation counts (:mod:`agvpaper.paper.complexity`). This module
 measures instead: it runs the planners on seeded random square maps of growing size and several
 obstacle densities, and times the paper's two queries on the 20x20 maps, recording what the
 searches did (expanded nodes, heap pushes) and how long they took (median wall time over
@@ -27,9 +27,9 @@ from typing import Callable, Iterable, Sequence
 
 import numpy as np
 
-from .astar import astar
-from .errors import AgvPaperError, InvalidQueryError, NoPathError
-from .grid import Cell, GridMap
+from ..planning.astar import astar
+from ..errors import AgvPaperError, InvalidQueryError, NoPathError
+from ..grid import Cell, GridMap
 
 __all__ = [
     "RandomQuery",
@@ -193,7 +193,7 @@ def sweep_astar(
     budget_s: float = 0.5,
     max_repeats: int = 21,
 ) -> list[dict]:
-    """Time :func:`agvpaper.astar.astar` (8-connected, no corner cutting) on random maps.
+    """Time :func:`agvpaper.planning.astar.astar` (8-connected, no corner cutting) on random maps.
 
     ``heuristic="zero"`` (Dijkstra: every node nearer than the goal is expanded) is the case
     Eq. 22 assumes, "the A-star algorithm has gone through all the nodes"; its rows are
@@ -204,7 +204,7 @@ def sweep_astar(
     sizes, densities, seeds : sequences
         The maps (:func:`random_square_map`).
     heuristic : str
-        Passed to :func:`~agvpaper.astar.astar`.
+        Passed to :func:`~agvpaper.planning.astar.astar`.
     budget_s : float
         Approximate time per map; the number of repeats is ``budget_s / (one run)`` clipped to
         ``3 .. max_repeats``.
@@ -236,12 +236,12 @@ def sweep_improved(
     budget_s: float = 0.5,
     max_repeats: int = 21,
 ) -> list[dict]:
-    """Time :func:`agvpaper.keypoints.improved_astar` (A* plus key-point selection) on random maps.
+    """Time :func:`agvpaper.planning.keypoints.improved_astar` (A* plus key-point selection) on random maps.
 
     Same maps and columns as :func:`sweep_astar`; ``expanded`` and ``pushes`` are those of the
     underlying A* search, ``length`` the key-point path's.
     """
-    from .keypoints import improved_astar
+    from ..planning.keypoints import improved_astar
 
     improved_astar(GridMap.empty(3, 3), (0, 0), (2, 2))  # compile / warm up
     rows = []
@@ -268,7 +268,7 @@ def sweep_aco(
     max_repeats: int = 3,
     iteration_cap: dict[int, int] | None = None,
 ) -> list[dict]:
-    """Time :func:`agvpaper.aco.aco` (the paper's parameters by default) on random maps.
+    """Time :func:`agvpaper.planning.aco.aco` (the paper's parameters by default) on random maps.
 
     Each repeat uses its own seed (``1000 * seed + repeat``); repeats stop at ``max_repeats``
     or when the next one would exceed ``budget_s`` for the map (at least one run). ``wall_ms``
@@ -278,7 +278,7 @@ def sweep_aco(
     maps a side length to a smaller iteration count, for maps where the full run would not fit
     the budget; the ``iterations`` column records what was run.
     """
-    from .aco import aco
+    from ..planning.aco import aco
 
     aco(GridMap.empty(4, 4), (0, 0), (3, 3), ants=2, iterations=2, seed=0)  # warm up
     cap = dict(iteration_cap or {})
@@ -327,7 +327,7 @@ def run_sweep(*, algorithms: Sequence[str] = ("astar", "dijkstra", "improved", "
 
 def rerun_sweep():
     """Recompute ``data/results/complexity_sweep.csv`` (a few minutes on two cores)."""
-    from .figures import save_table
+    from .registry import save_table
 
     return save_table(run_sweep(progress=True), "complexity_sweep", float_format="%.6g")
 
@@ -336,7 +336,7 @@ def load_sweep():
     """The cached sweep, ``data/results/complexity_sweep.csv``, as a DataFrame."""
     import pandas as pd
 
-    from .paths import results_dir
+    from .locations import results_dir
 
     path = results_dir() / "complexity_sweep.csv"
     if not path.exists():
@@ -349,8 +349,8 @@ def load_sweep():
 
 def table4_maps() -> dict[str, GridMap]:
     """The 20x20 maps Table 4 is timed on: the canonical ones and any ``paper_reconstructed*``."""
-    from .mapio import read_map
-    from .paths import maps_dir
+    from ..mapio import read_map
+    from .locations import maps_dir
 
     d = maps_dir()
     names = sorted(p for p in d.glob("canonical_aco_20x20_*.txt")) + sorted(d.glob("paper_reconstructed*.txt"))
@@ -369,9 +369,9 @@ def time_paper_queries(
 ):
     """Median wall time of improved A* and the ant colony on the paper's two queries (Table 4).
 
-    Both are timed around the whole call: improved A* is :func:`agvpaper.astar` plus key-point
+    Both are timed around the whole call: improved A* is :func:`agvpaper.planning.astar` plus key-point
     selection (``improved_options``; by default the per-query variant of the Table 2
-    reproduction, :data:`agvpaper.reconstruct.VARIANTS`, so the timed paths are the ones notebook
+    reproduction, :data:`agvpaper.paper.reconstruct.VARIANTS`, so the timed paths are the ones notebook
     05 reports); the ant colony runs with the paper's parameters (50 ants, 100
     iterations, the canonical program's defaults plus ``aco_options``) and one seed per repeat
     (0, 1, ...). The first call of each is a warm-up (numba compilation) and is not counted.
@@ -385,8 +385,8 @@ def time_paper_queries(
     """
     import pandas as pd
 
-    from .aco import aco
-    from .keypoints import improved_astar
+    from ..planning.aco import aco
+    from ..planning.keypoints import improved_astar
     from .reported import queries
 
     maps = table4_maps() if maps is None else maps
@@ -431,7 +431,7 @@ def time_paper_queries(
 
 def rerun_table4_timings():
     """Recompute ``data/results/table4_timings.csv``."""
-    from .figures import save_table
+    from .registry import save_table
 
     return save_table(time_paper_queries(), "table4_timings", float_format="%.6g")
 
@@ -440,7 +440,7 @@ def load_table4_timings():
     """The cached Table 4 timings, ``data/results/table4_timings.csv``."""
     import pandas as pd
 
-    from .paths import results_dir
+    from .locations import results_dir
 
     path = results_dir() / "table4_timings.csv"
     if not path.exists():

@@ -5,11 +5,11 @@ from __future__ import annotations
 
 import math
 
-from ..figures import save_figure, save_table
-from ..grid import cell_centre
-from ..paths import maps_dir
-from ..reproduce import Artefact, figure_builder
-from ..rotation import (
+from ..registry import save_figure, save_table
+from ...grid import cell_centre
+from ..locations import maps_dir
+from ..registry import Artefact, figure_builder
+from ...planning.rotation import (
     ALPHA_CONVENTIONS,
     GRID_HEADINGS,
     alpha_deg,
@@ -106,7 +106,7 @@ def fig08_rotation_geometry(save: bool = True):
 
 
 def table1_frame(save: bool = True):
-    """Table 1 regenerated from :data:`agvpaper.rotation.TABLE1` (CSV ``table1-rotation-cases``)."""
+    """Table 1 regenerated from :data:`agvpaper.planning.rotation.TABLE1` (CSV ``table1-rotation-cases``)."""
     df = table1_rows()
     if save:
         save_table(df, "table1-rotation-cases")
@@ -114,7 +114,7 @@ def table1_frame(save: bool = True):
 
 
 def table1_vs_geometry(save: bool = True, n_random: int = N_RANDOM, seed: int = 0):
-    """:func:`agvpaper.rotation.table1_disagreements` for every alpha convention and y direction
+    """:func:`agvpaper.planning.rotation.table1_disagreements` for every alpha convention and y direction
     (CSV ``table1-vs-geometry``)."""
     import pandas as pd
 
@@ -171,8 +171,8 @@ def table1_grid_figure(save: bool = True):
 
 def example_key_points():
     """The improved A* key points on the canonical 20x20 map for query q1 (library defaults)."""
-    from ..keypoints import improved_astar
-    from ..mapio import read_map
+    from ...planning.keypoints import improved_astar
+    from ...mapio import read_map
     from ..reported import queries
 
     grid = read_map(maps_dir() / EXAMPLE_MAP)
@@ -207,7 +207,7 @@ def fig09_turn_instructions(save: bool = True):
     """The key-point path with the rotation at each inflection point (what Fig. 9 computes)."""
     import matplotlib.pyplot as plt
 
-    from ..plotting import plot_cells_path, plot_grid
+    from ...plotting import plot_cells_path, plot_grid
 
     grid, res = example_key_points()
     pts = [cell_centre(c) for c in res.key_points]
@@ -243,7 +243,7 @@ def fig09_turn_instructions(save: bool = True):
 
 def _table(fn, name):
     def build():
-        from ..paths import results_dir
+        from ..locations import results_dir
 
         fn(save=True)
         return results_dir() / f"{name}.csv"

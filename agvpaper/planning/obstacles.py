@@ -9,7 +9,7 @@ Choices the paper leaves open
 -----------------------------
 * **Connectivity of a region** (default 8): two obstacle cells that touch only at a corner
   belong to the same obstacle. This matches an AGV that may not cut corners
-  (:func:`agvpaper.astar` default ``corner_cutting=False``): it cannot pass between such cells,
+  (:func:`agvpaper.planning.astar` default ``corner_cutting=False``): it cannot pass between such cells,
   so they act as one obstacle. ``connectivity=4`` keeps them apart.
 * **Rectangles that overlap or touch after growing** form a new region that is generally
   not a rectangle. With ``until_stable=True`` (default) the bounding-rectangle step is
@@ -37,8 +37,8 @@ from __future__ import annotations
 import numpy as np
 from scipy import ndimage
 
-from .errors import InvalidQueryError
-from .grid import GridMap
+from ..errors import InvalidQueryError
+from ..grid import GridMap
 
 __all__ = ["standardize_obstacles", "obstacle_rectangles", "path_clearance"]
 

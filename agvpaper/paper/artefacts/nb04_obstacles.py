@@ -4,13 +4,13 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..astar import astar
-from ..figures import save_figure, save_table
-from ..grid import GridMap, cell_centre
-from ..metrics import path_metrics
-from ..obstacles import obstacle_rectangles, path_clearance, standardize_obstacles
-from ..paths import results_dir
-from ..reproduce import Artefact, figure_builder
+from ...planning.astar import astar
+from ..registry import save_figure, save_table
+from ...grid import GridMap, cell_centre
+from ...planning.metrics import path_metrics
+from ...planning.obstacles import obstacle_rectangles, path_clearance, standardize_obstacles
+from ..locations import results_dir
+from ..registry import Artefact, figure_builder
 
 __all__ = [
     "IRREGULAR_SEED",
@@ -66,7 +66,7 @@ def variants(seed: int = IRREGULAR_SEED) -> list[tuple[str, GridMap]]:
 
 
 def _plans(grid: GridMap):
-    from ..keypoints import improved_astar
+    from ...planning.keypoints import improved_astar
 
     a = astar(grid, START, GOAL)
     safe = improved_astar(grid, START, GOAL, line_of_sight="safe")
@@ -108,7 +108,7 @@ def fig10_obstacle_standardization(save: bool = True, seed: int = IRREGULAR_SEED
     import matplotlib.pyplot as plt
     from matplotlib.colors import ListedColormap
 
-    from ..plotting import plot_cells_path, plot_grid
+    from ...plotting import plot_cells_path, plot_grid
 
     original = irregular_map(seed)
     vs = variants(seed)

@@ -3,7 +3,7 @@ shortest path, their enumeration, and the key points each one gives.
 
 A* returns *one* shortest path, chosen by its tie-break and child order. These functions look
 at *all* of them, which decides questions such as "can any optimal A* give the paper's 8 turns
-on this map?" exactly. The graph is :func:`agvpaper.astar`'s (same moves, costs and corner
+on this map?" exactly. The graph is :func:`agvpaper.planning.astar`'s (same moves, costs and corner
 rule); an edge ``u -> v`` is on a shortest path iff ``d_s(u) + c(u, v) + d_t(v) = d_s(t)``
 (to 1e-9), with the distances from scipy's Dijkstra.
 """
@@ -14,8 +14,8 @@ import math
 
 import numpy as np
 
-from .errors import InvalidQueryError, NoPathError
-from .grid import GridMap
+from ..errors import InvalidQueryError, NoPathError
+from ..grid import GridMap
 
 __all__ = ["shortest_path_dag", "turn_range_of_shortest_paths", "shortest_paths", "keypoint_range_of_shortest_paths"]
 
@@ -33,9 +33,9 @@ def _check_dag_options(options) -> tuple[int, bool]:
 
 
 def _grid_moves(grid: GridMap, connectivity: int, corner_cutting: bool):
-    """Every allowed move ``(u, v, k, cost)`` of :func:`agvpaper.astar`'s graph (cells as flat
-    indices ``y * W + x``, ``k`` the index of the move in :data:`agvpaper.astar.DIRECTIONS`)."""
-    from .astar import DIRECTIONS
+    """Every allowed move ``(u, v, k, cost)`` of :func:`agvpaper.planning.astar`'s graph (cells as flat
+    indices ``y * W + x``, ``k`` the index of the move in :data:`agvpaper.planning.astar.DIRECTIONS`)."""
+    from ..planning.astar import DIRECTIONS
 
     b = grid.blocked
     H, W = b.shape
@@ -69,7 +69,7 @@ def shortest_path_dag(grid: GridMap, start, goal, **astar_options):
     start, goal : (x, y)
         Free cells.
     **astar_options
-        ``connectivity`` (8) and ``corner_cutting`` (False) as for :func:`agvpaper.astar`
+        ``connectivity`` (8) and ``corner_cutting`` (False) as for :func:`agvpaper.planning.astar`
         define the graph; ``heuristic``, ``tie_break`` and ``directions`` are accepted and
         ignored (they only pick one of the paths).
 
@@ -95,7 +95,7 @@ def shortest_path_dag(grid: GridMap, start, goal, **astar_options):
     from scipy.sparse import csr_matrix
     from scipy.sparse.csgraph import dijkstra
 
-    from .grid import as_cell
+    from ..grid import as_cell
 
     conn, cc = _check_dag_options(astar_options)
     if not isinstance(grid, GridMap):
@@ -136,7 +136,7 @@ def turn_range_of_shortest_paths(grid: GridMap, start, goal, **astar_options) ->
 
     Exact: a dynamic programme over the DAG of :func:`shortest_path_dag` whose state is a
     cell and the move that entered it; a turn is a change of move (as in
-    :func:`agvpaper.metrics.path_metrics`). No tie-break or child order of any optimal A* can
+    :func:`agvpaper.planning.metrics.path_metrics`). No tie-break or child order of any optimal A* can
     return a path outside this range.
 
     Returns
@@ -149,7 +149,7 @@ def turn_range_of_shortest_paths(grid: GridMap, start, goal, **astar_options) ->
     (1, 3, 6)
     """
     dag, _ = shortest_path_dag(grid, start, goal, **astar_options)
-    from .grid import as_cell
+    from ..grid import as_cell
 
     s, t = as_cell(start, "start"), as_cell(goal, "goal")
     if s == t:
@@ -193,7 +193,7 @@ def shortest_paths(grid: GridMap, start, goal, *, limit: int | None = None, **as
     [[(0, 0), (1, 0), (1, 1)], [(0, 0), (0, 1), (1, 1)]]
     """
     dag, _ = shortest_path_dag(grid, start, goal, **astar_options)
-    from .grid import as_cell
+    from ..grid import as_cell
 
     s, t = as_cell(start, "start"), as_cell(goal, "goal")
     count = 0
@@ -240,8 +240,8 @@ def keypoint_range_of_shortest_paths(grid: GridMap, start, goal, *, line_of_sigh
     """
     import pandas as pd
 
-    from .keypoints import select_key_points
-    from .metrics import path_metrics
+    from ..planning.keypoints import select_key_points
+    from ..planning.metrics import path_metrics
 
     _lo, _hi, n = turn_range_of_shortest_paths(grid, start, goal, **astar_options)
     if n > limit:
