@@ -13,7 +13,35 @@ import numpy as np
 
 from .grid import GridMap, cell_centre
 
-__all__ = ["plot_grid", "plot_path", "plot_cells_path", "new_axes"]
+__all__ = ["plot_grid", "plot_path", "plot_cells_path", "plot_planner_path", "new_axes", "PLANNER_STYLES", "planner_style"]
+
+#: One colour, marker and label per planner, used by every figure (matplotlib's colour-blind
+#: friendly "tab" palette). Keys are the planner names used in the result tables.
+PLANNER_STYLES: dict[str, dict[str, str]] = {
+    "astar": {"color": "tab:blue", "marker": "o", "label": "A*"},
+    "improved": {"color": "tab:red", "marker": "s", "label": "improved A* (paper)"},
+    "improved-safe": {"color": "tab:orange", "marker": "D", "label": "improved A* (safe test)"},
+    "aco": {"color": "tab:purple", "marker": "^", "label": "ant colony"},
+    "dijkstra": {"color": "tab:gray", "marker": "v", "label": "Dijkstra"},
+    "theta": {"color": "tab:green", "marker": "P", "label": "Theta*"},
+    "lazy-theta": {"color": "tab:olive", "marker": "X", "label": "Lazy Theta*"},
+    "taut": {"color": "tab:cyan", "marker": "h", "label": "taut path"},
+    "optimum": {"color": "black", "marker": "*", "label": "any-angle optimum"},
+    "fastest": {"color": "tab:pink", "marker": "p", "label": "fastest path"},
+    "fastest-smoothed": {"color": "tab:brown", "marker": "8", "label": "fastest path, smoothed"},
+}
+
+
+def planner_style(planner: str) -> dict[str, str]:
+    """The colour, marker and label of ``planner`` (a key of :data:`PLANNER_STYLES`).
+
+    >>> planner_style("astar")["color"]
+    'tab:blue'
+    """
+    try:
+        return dict(PLANNER_STYLES[planner])
+    except KeyError:
+        raise KeyError(f"no style for planner {planner!r}; known: {', '.join(PLANNER_STYLES)}") from None
 
 
 def new_axes(grid: GridMap | None = None, *, size: float = 4.5, ncols: int = 1, nrows: int = 1):
@@ -67,3 +95,10 @@ def plot_cells_path(ax, cells: Sequence[Sequence[int]], **kwargs):
     ax.plot(*pts[0], marker="s", color="tab:green", markersize=8, zorder=5)
     ax.plot(*pts[-1], marker="*", color="tab:blue", markersize=11, zorder=5)
     return line
+
+
+def plot_planner_path(ax, planner: str, points: Sequence[Sequence[float]], *, label: str | None = None, **kwargs):
+    """Draw ``points`` (paper units) in the style of ``planner`` (:data:`PLANNER_STYLES`)."""
+    style = planner_style(planner)
+    kwargs.setdefault("marker", style["marker"])
+    return plot_path(ax, points, label=style["label"] if label is None else label, color=style["color"], **kwargs)
