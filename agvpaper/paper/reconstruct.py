@@ -40,6 +40,7 @@ import numpy as np
 
 from ..errors import InvalidQueryError, NoPathError
 from ..grid import GridMap
+from .variants import VARIANTS, QueryVariant
 
 __all__ = [
     "QueryVariant",
@@ -80,41 +81,6 @@ LENGTH_WEIGHT = 10.0
 #: length 29.000, impossible since an n-node grid path is at least n - 1 long
 #: (:func:`min_length_bound`); Table 3 prints the same query whole (30 nodes).
 TARGET_TABLES = {"q1": "table3", "q2": "table2"}
-
-
-@dataclass(frozen=True)
-class QueryVariant:
-    """The A* and key-point options used for one query.
-
-    Attributes
-    ----------
-    connectivity, corner_cutting, tie_break
-        Passed to :func:`agvpaper.planning.astar`.
-    line_of_sight, mode
-        Passed to :func:`agvpaper.planning.keypoints.select_key_points` (the paper's obstacle test of
-        Eqs. 12-15 and the Fig. 7 loop as printed).
-    """
-
-    connectivity: int = 8
-    corner_cutting: bool = True
-    tie_break: str = "fifo"
-    line_of_sight: str = "paper"
-    mode: str = "paper"
-
-    def astar_options(self) -> dict:
-        return dict(connectivity=self.connectivity, corner_cutting=self.corner_cutting, tie_break=self.tie_break)
-
-    def describe(self) -> str:
-        cc = ", corner cutting" if (self.connectivity == 8 and self.corner_cutting) else ""
-        return (f"{self.connectivity}-connected A*{cc}, tie-break {self.tie_break}; "
-                f"key points: line of sight '{self.line_of_sight}', loop '{self.mode}'")
-
-
-#: The A* variant per query (see the module docstring for why).
-VARIANTS: dict[str, QueryVariant] = {
-    "q1": QueryVariant(connectivity=4, corner_cutting=False),
-    "q2": QueryVariant(connectivity=8, corner_cutting=True),
-}
 
 
 def query_cells() -> dict[str, tuple[tuple[int, int], tuple[int, int]]]:

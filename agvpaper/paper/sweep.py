@@ -371,7 +371,7 @@ def time_paper_queries(
 
     Both are timed around the whole call: improved A* is :func:`agvpaper.planning.astar` plus key-point
     selection (``improved_options``; by default the per-query variant of the Table 2
-    reproduction, :data:`agvpaper.paper.reconstruct.VARIANTS`, so the timed paths are the ones notebook
+    reproduction, :data:`agvpaper.paper.variants.VARIANTS`, so the timed paths are the ones notebook
     05 reports); the ant colony runs with the paper's parameters (50 ants, 100
     iterations, the canonical program's defaults plus ``aco_options``) and one seed per repeat
     (0, 1, ...). The first call of each is a warm-up (numba compilation) and is not counted.
@@ -390,7 +390,7 @@ def time_paper_queries(
     from .reported import queries
 
     maps = table4_maps() if maps is None else maps
-    from .reconstruct import VARIANTS
+    from .variants import VARIANTS
 
     per_query = {q: dict(line_of_sight=v.line_of_sight, mode=v.mode, **v.astar_options()) for q, v in VARIANTS.items()}
     if improved_options is not None:

@@ -181,7 +181,7 @@ CANONICAL_RANGE_TABLE = "reconstruction-canonical-range"
 
 def canonical_range_frame(save: bool = True):
     """What ANY optimal A* could report on the canonical map: for each query (with its
-    :data:`~agvpaper.paper.reconstruct.VARIANTS` move set), the exact least and most turns over all
+    :data:`~agvpaper.paper.variants.VARIANTS` move set), the exact least and most turns over all
     shortest paths (:func:`~agvpaper.paper.shortest_paths.turn_range_of_shortest_paths`) and the range of
     the improved A* (paper line of sight and loop) run on every one of them
     (:func:`~agvpaper.paper.shortest_paths.keypoint_range_of_shortest_paths`), beside the paper's numbers

@@ -15,7 +15,7 @@ Settings:
 * A* and improved A*, in two variants (:func:`planner_variants`):
 
   - ``"table2"``: exactly what the Table 2 notebook (05) uses, per query
-    (:data:`agvpaper.paper.reconstruct.VARIANTS`: q1 4-connected, q2 8-connected with corner
+    (:data:`agvpaper.paper.variants.VARIANTS`: q1 4-connected, q2 8-connected with corner
     cutting; the paper's line-of-sight test and Fig. 7 loop as printed), so our Table 3 rows of
     A* and improved A* are our Table 2 rows;
   - ``"same-moves"``: A* with the ant colony's move rule (8-connected, corner cutting), same
@@ -111,7 +111,7 @@ def map_queries(stem: str) -> tuple[str, ...]:
 
 def planner_variants() -> dict[str, dict[str, dict]]:
     """``{variant: {query: options of improved_astar}}`` (see the module docstring)."""
-    from ..reconstruct import VARIANTS
+    from ..variants import VARIANTS
 
     table2 = {q: dict(line_of_sight=v.line_of_sight, mode=v.mode, **v.astar_options()) for q, v in VARIANTS.items()}
     return {"table2": table2, "same-moves": {q: dict(SAME_MOVES, **KEYPOINT_OPTIONS) for q in queries()}}
