@@ -35,15 +35,44 @@ Examples
 from __future__ import annotations
 
 import math
-from typing import Iterable, Sequence
+from collections.abc import Iterable, Mapping, Sequence, Set
 
 import numpy as np
 
 from .errors import InvalidQueryError
 
-__all__ = ["GridMap", "Cell", "cell_centre", "cell_of_point", "as_cell"]
+__all__ = ["GridMap", "Cell", "cell_centre", "cell_of_point", "as_cell", "check_map_size", "MAX_CELLS"]
 
 Cell = tuple[int, int]
+
+#: The largest map accepted, in cells (8192 x 8192). A search keeps about 30 bytes per cell, so
+#: this bounds one query's memory at about 2 GiB; map readers refuse larger headers before
+#: allocating anything.
+MAX_CELLS = 8192 * 8192
+
+
+def check_map_size(width, height, what: str = "map") -> tuple[int, int]:
+    """Validate a map size: positive integers with ``width * height <= MAX_CELLS``.
+
+    >>> check_map_size(20, 20)
+    (20, 20)
+    >>> check_map_size(-1, 5)
+    Traceback (most recent call last):
+    ...
+    agvpaper.errors.InvalidQueryError: map size must be positive integers, got width -1, height 5
+    """
+    for v in (width, height):
+        if isinstance(v, (bool, np.bool_)) or not isinstance(v, (int, np.integer)):
+            raise InvalidQueryError(f"{what} size must be integers, got width {width!r}, height {height!r}")
+    width, height = int(width), int(height)
+    if width <= 0 or height <= 0:
+        raise InvalidQueryError(f"{what} size must be positive integers, got width {width}, height {height}")
+    if width * height > MAX_CELLS:
+        raise InvalidQueryError(
+            f"{what} of {width} x {height} = {width * height:,} cells exceeds the limit of {MAX_CELLS:,} cells "
+            "(agvpaper.grid.MAX_CELLS)"
+        )
+    return width, height
 
 
 def cell_centre(cell: Sequence[int]) -> tuple[float, float]:
@@ -79,10 +108,15 @@ def as_cell(value, name: str = "cell") -> Cell:
     ...
     agvpaper.errors.InvalidQueryError: start (2.5, 1) is not a cell: coordinate 2.5 is not an integer ...
     """
-    try:
-        items = tuple(value)
-    except TypeError:
-        raise InvalidQueryError(f"{name} {value!r} is not a cell: expected a pair (x, y) of integers") from None
+    is_pair_type = isinstance(value, (Sequence, np.ndarray)) and not isinstance(value, (str, bytes, Mapping, Set))
+    if not is_pair_type:
+        raise InvalidQueryError(
+            f"{name} {value!r} is not a cell: expected a pair (x, y) of integers (a tuple, list or array), "
+            f"got {type(value).__name__}"
+        )
+    if isinstance(value, np.ndarray) and value.ndim != 1:
+        raise InvalidQueryError(f"{name} {value!r} is not a cell: expected a 1-D pair, got shape {value.shape}")
+    items = tuple(value)
     if len(items) != 2:
         raise InvalidQueryError(f"{name} {value!r} is not a cell: expected 2 coordinates, got {len(items)}")
     out = []
@@ -105,6 +139,16 @@ def as_cell(value, name: str = "cell") -> Cell:
             )
         out.append(int(f))
     return (out[0], out[1])
+
+
+def _rectangle(rect) -> tuple[int, int, int, int]:
+    """``rect`` as four integers ``(x, y, w, h)``; :class:`InvalidQueryError` otherwise."""
+    try:
+        if isinstance(rect, (str, bytes, Mapping, Set)) or len(rect) != 4:
+            raise InvalidQueryError("")
+        return as_cell(rect[:2]) + as_cell(rect[2:])
+    except (TypeError, InvalidQueryError):
+        raise InvalidQueryError(f"rectangle {rect!r} is not (x, y, width, height) integers") from None
 
 
 class GridMap:
@@ -136,15 +180,22 @@ class GridMap:
     [(0, 0), (3, 0), (0, 1)]
     """
 
-    __slots__ = ("_blocked", "_y_up", "_name")
+    __slots__ = ("_blocked", "_y_up", "_name", "_hash", "__weakref__")
 
     def __init__(self, blocked, *, y_up: bool = True, name: str | None = None):
+        if not isinstance(y_up, (bool, np.bool_)):
+            raise InvalidQueryError(f"y_up must be True or False, got {y_up!r}")
+        if name is not None and not isinstance(name, str):
+            raise InvalidQueryError(f"name must be a string or None, got {type(name).__name__}")
+        if isinstance(blocked, (str, bytes, Mapping, Set)):
+            raise InvalidQueryError(f"cannot make an occupancy grid from {type(blocked).__name__}")
         try:
             arr = np.asarray(blocked)
         except Exception as exc:  # ragged nested lists, objects
             raise InvalidQueryError(f"cannot make an occupancy grid from {type(blocked).__name__}: {exc}") from None
         if arr.ndim != 2 or arr.shape[0] == 0 or arr.shape[1] == 0:
             raise InvalidQueryError(f"an occupancy grid must be a non-empty 2-D array, got shape {arr.shape}")
+        check_map_size(arr.shape[1], arr.shape[0], "occupancy grid")
         if arr.dtype != np.bool_:
             if arr.dtype.kind not in "biuf":
                 raise InvalidQueryError(f"an occupancy grid must hold booleans or 0/1, got dtype {arr.dtype}")
@@ -162,12 +213,20 @@ class GridMap:
         self._blocked = arr
         self._y_up = bool(y_up)
         self._name = name
+        self._hash = None
 
     # --- constructors -------------------------------------------------------------------------
     @classmethod
     def empty(cls, width: int, height: int, **kwargs) -> "GridMap":
-        """An obstacle-free ``width`` x ``height`` map."""
-        return cls(np.zeros((int(height), int(width)), dtype=bool), **kwargs)
+        """An obstacle-free ``width`` x ``height`` map.
+
+        Raises
+        ------
+        InvalidQueryError
+            If the size is not two positive integers within :data:`MAX_CELLS`.
+        """
+        width, height = check_map_size(width, height)
+        return cls(np.zeros((height, width), dtype=bool), **kwargs)
 
     @classmethod
     def from_rectangles(cls, width: int, height: int, rectangles: Iterable[Sequence[int]], **kwargs) -> "GridMap":
@@ -180,16 +239,19 @@ class GridMap:
         rectangles : iterable of (x, y, w, h)
             Each rectangle blocks the cells ``x <= cx < x + w`` and ``y <= cy < y + h``.
             Rectangles may overlap; parts outside the map are clipped.
+
+        Raises
+        ------
+        InvalidQueryError
+            If the size is invalid, ``rectangles`` is not an iterable of 4 integers each, or a
+            rectangle has a non-positive size.
         """
-        width, height = int(width), int(height)
-        if width <= 0 or height <= 0:
-            raise InvalidQueryError(f"map size must be positive, got {width}x{height}")
+        width, height = check_map_size(width, height)
+        if not isinstance(rectangles, Iterable) or isinstance(rectangles, (str, bytes, Mapping)):
+            raise InvalidQueryError(f"rectangles must be an iterable of (x, y, width, height), got {rectangles!r}")
         arr = np.zeros((height, width), dtype=bool)
         for rect in rectangles:
-            try:
-                x, y, w, h = (int(v) for v in rect)
-            except (TypeError, ValueError):
-                raise InvalidQueryError(f"rectangle {rect!r} is not (x, y, width, height) integers") from None
+            x, y, w, h = _rectangle(rect)
             if w <= 0 or h <= 0:
                 raise InvalidQueryError(f"rectangle {rect!r} has non-positive size")
             arr[max(y, 0) : max(y + h, 0), max(x, 0) : max(x + w, 0)] = True
@@ -229,12 +291,19 @@ class GridMap:
 
     # --- queries ------------------------------------------------------------------------------
     def in_bounds(self, cell: Sequence[int]) -> bool:
-        x, y = cell
+        """True if ``cell`` (validated by :func:`as_cell`) lies on the map."""
+        x, y = as_cell(cell)
         return 0 <= x < self.width and 0 <= y < self.height
 
     def is_blocked(self, cell: Sequence[int]) -> bool:
-        """True if the cell is an obstacle; cells off the map count as blocked."""
-        x, y = cell
+        """True if the cell is an obstacle; cells off the map count as blocked.
+
+        Raises
+        ------
+        InvalidQueryError
+            If ``cell`` is not a pair of integers.
+        """
+        x, y = as_cell(cell)
         if not (0 <= x < self.width and 0 <= y < self.height):
             return True
         return bool(self._blocked[y, x])
@@ -279,7 +348,9 @@ class GridMap:
         return self._y_up == other._y_up and np.array_equal(self._blocked, other._blocked)
 
     def __hash__(self) -> int:
-        return hash((self._y_up, self._blocked.shape, self._blocked.tobytes()))
+        if self._hash is None:
+            self._hash = hash((self._y_up, self._blocked.shape, self._blocked.tobytes()))
+        return self._hash
 
     def __repr__(self) -> str:
         label = f" {self._name!r}" if self._name else ""

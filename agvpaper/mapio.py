@@ -3,9 +3,11 @@
 Project text maps (``data/maps/*.txt``)
 ---------------------------------------
 One text row per grid row, either as ``0``/``1`` (1 = obstacle; separated by spaces, or
-compact as in ``0010``) or as ``.``/``#`` characters (``#`` = obstacle). Lines starting with ``#`` followed by a space, or a
-lone ``#``, are comments (a ``.``/``#`` row never contains a space). One comment line must state
-which way the rows run, because a file has no y axis of its own::
+compact as in ``0010``) or as ``.``/``#`` characters (``#`` = obstacle), one style per file.
+Lines starting with ``#`` followed by a space or a tab are comments (a ``.``/``#`` row never
+contains a space, so a lone ``#`` is a one-cell row). A UTF-8 byte-order mark is ignored (in
+every format here). One comment line must state which way the rows run, because a file has no
+y axis of its own::
 
     # first-row: top       the first text row is the top of the drawing, y = height - 1 (y up)
     # first-row: bottom    the first text row is y = 0, drawn at the bottom (y up)
@@ -31,6 +33,7 @@ Examples
 from __future__ import annotations
 
 import math
+import os
 import re
 from dataclasses import dataclass
 from pathlib import Path
@@ -39,7 +42,7 @@ import numpy as np
 
 from .atomic import write_text_atomic
 from .errors import InvalidQueryError, MapFormatError
-from .grid import Cell, GridMap
+from .grid import MAX_CELLS, Cell, GridMap, check_map_size
 
 __all__ = [
     "read_map",
@@ -47,16 +50,24 @@ __all__ = [
     "read_movingai_map",
     "read_movingai_scenarios",
     "Scenario",
+    "read_map_file",
 ]
 
 _DIRECTIVE = re.compile(r"^#\s*first-row\s*:\s*(\S+)\s*$", re.IGNORECASE)
 
 
+def _as_path(path) -> Path:
+    """``path`` as a :class:`~pathlib.Path`; :class:`MapFormatError` for anything else."""
+    if isinstance(path, bytes) or not isinstance(path, (str, os.PathLike)):
+        raise MapFormatError(f"a map path must be a string or path-like, got {type(path).__name__}")
+    path = Path(path)
+    if "\x00" in str(path):
+        raise MapFormatError(f"{str(path)!r}: a file name cannot contain a NUL character")
+    return path
+
+
 def _read_lines(path) -> list[str]:
-    try:
-        path = Path(path)
-    except TypeError:
-        raise MapFormatError(f"a map path must be a string or path-like, got {type(path).__name__}") from None
+    path = _as_path(path)
     try:
         raw = path.read_bytes()
     except FileNotFoundError:
@@ -64,10 +75,24 @@ def _read_lines(path) -> list[str]:
     except IsADirectoryError:
         raise MapFormatError(f"{path}: is a directory, not a map file") from None
     try:
-        text = raw.decode("utf-8")
+        text = raw.decode("utf-8-sig")  # strips a byte-order mark
     except UnicodeDecodeError as exc:
         raise MapFormatError(f"{path}: not UTF-8 text ({exc.reason} at byte {exc.start})") from None
     return text.replace("\r\n", "\n").replace("\r", "\n").split("\n")
+
+
+def _parse_row(s: str, path, lineno: int) -> tuple[str, list[bool]]:
+    """One map row as ``(style, cells)``: style ``"01"`` (digits) or ``"chars"`` (``.``/``#``)."""
+    if " " in s or "\t" in s or any(c.isdigit() for c in s):
+        tokens = s.split() if (" " in s or "\t" in s) else list(s)  # "0 1 0" or compact "010"
+        bad = [t for t in tokens if t not in ("0", "1")]
+        if bad:
+            raise MapFormatError(f"{path}:{lineno}: unknown cell value {bad[0]!r} (expected 0 or 1)")
+        return "01", [t == "1" for t in tokens]
+    bad = [c for c in s if c not in ".#"]
+    if bad:
+        raise MapFormatError(f"{path}:{lineno}: unknown map character {bad[0]!r} (expected '.' or '#')")
+    return "chars", [c == "#" for c in s]
 
 
 def read_map(path, *, name: str | None = None) -> GridMap:
@@ -92,8 +117,9 @@ def read_map(path, *, name: str | None = None) -> GridMap:
         the message names the file and the line.
     """
     lines = _read_lines(path)
-    path = Path(path)
+    path = _as_path(path)
     first_row = None
+    style = None
     rows: list[tuple[int, list[bool]]] = []
     width = None
     for lineno, line in enumerate(lines, start=1):
@@ -109,24 +135,21 @@ def read_map(path, *, name: str | None = None) -> GridMap:
                 raise MapFormatError(f"{path}:{lineno}: first-row {value!r} contradicts an earlier 'first-row: {first_row}'")
             first_row = value
             continue
-        if s == "#" or s.startswith("# ") or s.startswith("#\t"):
-            continue
-        if " " in s or "\t" in s or set(s) <= {"0", "1"}:
-            tokens = s.split() if (" " in s or "\t" in s) else list(s)  # "0 1 0" or compact "010"
-            bad = [t for t in tokens if t not in ("0", "1")]
-            if bad:
-                raise MapFormatError(f"{path}:{lineno}: unknown cell value {bad[0]!r} (expected 0 or 1)")
-            row = [t == "1" for t in tokens]
-        else:
-            bad = [c for c in s if c not in ".#"]
-            if bad:
-                raise MapFormatError(f"{path}:{lineno}: unknown map character {bad[0]!r} (expected '.' or '#')")
-            row = [c == "#" for c in s]
+        if line.lstrip().startswith(("# ", "#\t")):
+            continue  # a comment; a lone "#" is a one-cell row
+        row_style, row = _parse_row(s, path, lineno)
+        if style is None:
+            style = row_style
+        elif row_style != style:
+            raise MapFormatError(f"{path}:{lineno}: row mixes styles: earlier rows are "
+                                 f"{'0/1' if style == '01' else './#'}, this one is {'0/1' if row_style == '01' else './#'}")
         if width is None:
             width = len(row)
         elif len(row) != width:
             raise MapFormatError(f"{path}:{lineno}: row has {len(row)} cells, earlier rows have {width}")
         rows.append((lineno, row))
+        if len(rows) * width > MAX_CELLS:
+            raise MapFormatError(f"{path}:{lineno}: map exceeds the limit of {MAX_CELLS:,} cells")
     if not rows:
         raise MapFormatError(f"{path}: no map rows found")
     if first_row is None:
@@ -149,7 +172,7 @@ def write_map(grid: GridMap, path, *, comments: list[str] | tuple[str, ...] = ()
     """
     if style not in ("01", "chars"):
         raise InvalidQueryError(f"style must be '01' or 'chars', got {style!r}")
-    out = [f"# {c}" if c else "#" for c in comments]
+    out = [f"# {c}" for c in comments]
     out.append("# first-row: top" if grid.y_up else "# first-row: bottom")
     for row in (grid.blocked[::-1] if grid.y_up else grid.blocked):
         if style == "01":
@@ -173,8 +196,8 @@ def read_movingai_map(path) -> GridMap:
     MapFormatError
         Bad or missing header, wrong number of rows or columns, unknown terrain character.
     """
-    path = Path(path)
     lines = _read_lines(path)
+    path = _as_path(path)
     header: dict[str, str] = {}
     i = 0
     expected = ("type", "height", "width", "map")
@@ -200,8 +223,10 @@ def read_movingai_map(path) -> GridMap:
         height, width = int(header["height"]), int(header["width"])
     except ValueError:
         raise MapFormatError(f"{path}: height and width must be integers") from None
-    if height <= 0 or width <= 0:
-        raise MapFormatError(f"{path}: height and width must be positive, got {height}x{width}")
+    try:
+        check_map_size(width, height)
+    except InvalidQueryError as exc:
+        raise MapFormatError(f"{path}: header: {exc}") from None
     body = lines[i:]
     while body and not body[-1].strip():
         body.pop()
@@ -242,8 +267,8 @@ def read_movingai_scenarios(path) -> list[Scenario]:
         Missing version line, a row with the wrong number of columns, non-numeric fields,
         a start or goal outside the width and height given in its row.
     """
-    path = Path(path)
     lines = _read_lines(path)
+    path = _as_path(path)
     out: list[Scenario] = []
     saw_version = False
     for lineno, line in enumerate(lines, start=1):
@@ -267,8 +292,10 @@ def read_movingai_scenarios(path) -> list[Scenario]:
             raise MapFormatError(f"{path}:{lineno}: non-numeric field in {s!r}") from None
         if not math.isfinite(opt) or opt < 0:
             raise MapFormatError(f"{path}:{lineno}: optimal length {parts[8]!r} is not a finite non-negative number")
-        if w <= 0 or h <= 0:
-            raise MapFormatError(f"{path}:{lineno}: map size {w}x{h} is not positive")
+        try:
+            check_map_size(w, h)
+        except InvalidQueryError as exc:
+            raise MapFormatError(f"{path}:{lineno}: {exc}") from None
         for label, (x, y) in (("start", (sx, sy)), ("goal", (gx, gy))):
             if not (0 <= x < w and 0 <= y < h):
                 raise MapFormatError(f"{path}:{lineno}: {label} ({x}, {y}) lies outside the {w}x{h} map of this row")
@@ -276,3 +303,19 @@ def read_movingai_scenarios(path) -> list[Scenario]:
     if not saw_version:
         raise MapFormatError(f"{path}: empty scenario file (no 'version' line)")
     return out
+
+
+def read_map_file(path, *, name: str | None = None) -> GridMap:
+    """Read a map by its file name: a Moving AI map for ``.map`` (any letter case), else a
+    project text map (:func:`read_map`).
+
+    Raises
+    ------
+    MapFormatError
+        As :func:`read_movingai_map` or :func:`read_map`.
+    """
+    path = _as_path(path)
+    if path.suffix.lower() == ".map":
+        grid = read_movingai_map(path)
+        return grid if name is None else GridMap(grid.blocked, y_up=False, name=name)
+    return read_map(path, name=name)

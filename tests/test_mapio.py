@@ -21,7 +21,7 @@ def test_read_map_orientations(tmp_path):
     bottom = read_map(_w(tmp_path, "b.txt", "# first-row: bottom\n1 0\n0 0\n"))
     assert top.is_blocked((0, 1)) and not top.is_blocked((0, 0))
     assert bottom.is_blocked((0, 0)) and not bottom.is_blocked((0, 1))
-    chars = read_map(_w(tmp_path, "c.txt", "# a comment\n#\n# first-row: top\n#.\n..\n"))
+    chars = read_map(_w(tmp_path, "c.txt", "# a comment\n# \n# first-row: top\n#.\n..\n"))
     assert chars == top
 
 
@@ -103,7 +103,7 @@ def test_scenarios_parse():
         ("version 1\n0\tm.map\t4\t4\t0\t0\t1\t1\n", r"s\.scen:2: expected 9 columns, got 8"),
         ("version 1\n0\tm.map\t4\t4\t0\tzero\t1\t1\t1.4\n", r"s\.scen:2: non-numeric field"),
         ("version 1\n0\tm.map\t4\t4\t0\t0\t9\t1\t1.4\n", r"s\.scen:2: goal \(9, 1\) lies outside the 4x4 map"),
-        ("version 1\n0\tm.map\t0\t4\t0\t0\t0\t1\t1.4\n", r"s\.scen:2: map size 0x4"),
+        ("version 1\n0\tm.map\t0\t4\t0\t0\t0\t1\t1.4\n", r"s\.scen:2: map size must be positive"),
         ("version 1\n0\tm.map\t4\t4\t0\t0\t1\t1\tnan\n", "not a finite"),
         ("", "empty scenario file"),
     ],
