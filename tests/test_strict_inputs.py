@@ -132,3 +132,19 @@ def test_gridmap_options_are_typed(kwargs, fragment):
 
 def test_every_error_is_an_agvpaper_error():
     assert issubclass(MapFormatError, AgvPaperError) and issubclass(InvalidQueryError, AgvPaperError)
+
+
+# --- ant colony ------------------------------------------------------------------------------
+def test_aco_refuses_a_colony_that_would_not_fit_in_memory():
+    from agvpaper import aco
+
+    with pytest.raises(InvalidQueryError, match=r"ants=100000000 .* needs about .* GiB .* over the limit of 2\.0 GiB"):
+        aco(GridMap.empty(20, 20), (0, 0), (5, 5), ants=10**8, iterations=1, seed=0)
+
+
+@pytest.mark.parametrize("value", ["no", 1, None])
+def test_aco_corner_cutting_must_be_bool(value):
+    from agvpaper import aco
+
+    with pytest.raises(InvalidQueryError, match="corner_cutting must be True or False"):
+        aco(GridMap.empty(4, 4), (0, 0), (3, 3), ants=2, iterations=1, corner_cutting=value, seed=0)

@@ -60,9 +60,9 @@ from typing import Sequence
 
 import numpy as np
 
-from .astar import DIRECTIONS
 from ..errors import InvalidQueryError, NoPathError
 from ..grid import Cell, GridMap
+from .astar import DIRECTIONS, astar
 from .metrics import PathMetrics, path_metrics
 
 __all__ = ["aco", "AcoResult", "deposit", "neighbour_table", "heuristic_eta", "OPPOSITE", "ETA_GOAL"]
@@ -71,6 +71,9 @@ __all__ = ["aco", "AcoResult", "deposit", "neighbour_table", "heuristic_eta", "O
 OPPOSITE: tuple[int, ...] = tuple(DIRECTIONS.index((-dx, -dy)) for dx, dy in DIRECTIONS)
 #: Eta of the goal cell itself in the canonical program (its distance to itself is 0).
 ETA_GOAL = 100.0
+#: The most memory one run may take for its per-iteration arrays (:func:`memory_estimate`);
+#: a run that would need more is refused before anything is allocated.
+MEMORY_LIMIT_BYTES = 2 * 2**30
 _SQRT2 = math.sqrt(2.0)
 _DX = np.array([d[0] for d in DIRECTIONS], dtype=np.int64)
 _DY = np.array([d[1] for d in DIRECTIONS], dtype=np.int64)
@@ -348,123 +351,22 @@ def aco(
     [0.0, 0.0, 0.0]
     """
     t0 = time.perf_counter()
-    if not isinstance(grid, GridMap):
-        raise InvalidQueryError(f"grid must be a GridMap, got {type(grid).__name__}")
-    s_cell = grid.check_free_cell(start, "start")
-    t_cell = grid.check_free_cell(goal, "goal")
-    M = _positive_int(ants, "ants")
-    K = _positive_int(iterations, "iterations")
-    alpha = _real(alpha, "alpha", lo=0.0, what=" >= 0")
-    beta = _real(beta, "beta", lo=0.0, what=" >= 0")
-    rho = _real(rho, "rho", lo=0.0, hi=1.0, what=" in [0, 1]")
-    q = _real(q, "q", lo=0.0, what=" >= 0")
-    tau0 = _real(tau0, "tau0", lo=0.0, lo_open=True, what=" > 0")
-    rng, seed_out = _rng(seed)
-
-    W, H = grid.width, grid.height
-    n = W * H
-    s = s_cell[1] * W + s_cell[0]
-    t = t_cell[1] * W + t_cell[0]
-    nid, ok = neighbour_table(grid.blocked, bool(corner_cutting))
-    with np.errstate(divide="ignore"):
-        log_eta_b = beta * np.log(heuristic_eta(W, H, t_cell)) if beta != 0 else np.zeros(n)
-    log_eta_b = np.append(log_eta_b, -np.inf)  # the off-map sentinel
-    eta_nb = log_eta_b[nid]  # (n, 8): beta * log Eta of each neighbour
-    eta_nb[~ok] = -np.inf
-    tau = np.where(ok, tau0, 0.0)
-    max_steps = int((~grid.blocked).sum())
-
+    s_cell, t_cell, M, K, alpha, beta, rho, q, tau0, corner_cutting, rng, seed_out = _check_query(
+        grid, start, goal, ants, iterations, alpha, beta, rho, q, tau0, corner_cutting, seed)
+    col = _Colony.build(grid, s_cell, t_cell, M, alpha, beta, tau0, corner_cutting)
+    tau = col.tau0
     best_len = np.full(K, np.nan)
     mean_len = np.full(K, np.nan)
     dead_share = np.zeros(K)
     best_key = None  # (n_straight + n_diag * sqrt2) of the best path so far
     best_path_ids = None
     best_iter = -1
-    rows = np.arange(M)
-
-    # per-ant tabu list as a flat additive penalty, 0 (allowed) or -inf (visited / off-map)
-    stride = n + 1
-    pen0 = np.zeros((M, stride))
-    pen0[:, n] = -np.inf
-    pen0[:, s] = -np.inf
-    pen0 = pen0.ravel()
-
     for it in range(K):
-        # log of the pheromone factor of every directed edge, once per iteration
-        if alpha == 0:
-            log_tau_a = np.where(ok, 0.0, -np.inf)
-        else:
-            with np.errstate(divide="ignore"):
-                log_tau_a = alpha * np.log(tau)
-            log_tau_a[~ok] = -np.inf
-        logw_table = log_tau_a + eta_nb  # (n, 8), -inf where the move is not allowed
-
-        pen = pen0.copy()
-        cells = np.empty((M, max_steps), dtype=np.int64)  # cells[a, i]: ant a's i-th cell
-        cells[:, 0] = s
-        nsteps = np.zeros(M, dtype=np.int64)  # moves made by the ants that arrived
-        arrived = np.zeros(M, dtype=bool)
-        walkers = rows[:0] if s == t else rows
-        arrived[:] = s == t
-        cur = np.full(walkers.size, s, dtype=np.int64)
-        base = walkers[:, None] * stride
-        step = 0
-        # all walkers move in lockstep, so after `step` moves each has made exactly `step`
-        while walkers.size:
-            nb = nid[cur]
-            idx = base + nb
-            logw = logw_table[cur] + pen[idx]
-            mx = logw.max(axis=1)
-            alive = mx > -np.inf
-            if not alive.all():
-                if alpha != 0:
-                    # a walker whose candidates all have Tau == 0 (log weight -inf) is not
-                    # dead: it chooses by Eta^beta alone
-                    lost = np.flatnonzero(~alive)
-                    open_ = ok[cur[lost]] & (pen[idx[lost]] == 0)
-                    zero = open_.any(axis=1)
-                    if zero.any():
-                        z = lost[zero]
-                        logw[z] = np.where(open_[zero], eta_nb[cur[z]], -np.inf)
-                        mx[z] = logw[z].max(axis=1)
-                        alive[z] = True
-                if not alive.all():  # ants with no unvisited free neighbour die here
-                    walkers, cur, nb, logw, mx, base = (
-                        walkers[alive], cur[alive], nb[alive], logw[alive], mx[alive], base[alive]
-                    )
-                    if not walkers.size:
-                        break
-            cum = np.exp(logw - mx[:, None]).cumsum(axis=1)
-            total = cum[:, -1]
-            # r < total strictly (r * total can round up to total when total is a power of 2)
-            r = np.minimum(rng.random(walkers.size) * total, np.nextafter(total, 0.0))
-            k = (cum > r[:, None]).argmax(axis=1)
-            nxt = nb[rows[: walkers.size], k]
-            step += 1
-            cells[walkers, step] = nxt
-            pen[base[:, 0] + nxt] = -np.inf
-            done = nxt == t
-            if done.any():
-                arrived[walkers[done]] = True
-                nsteps[walkers[done]] = step
-                keep = ~done
-                walkers, nxt, base = walkers[keep], nxt[keep], base[keep]
-            cur = nxt
-
+        cells, nsteps, arrived = _walk(col, _log_weights(col, tau, alpha), rng, alpha != 0)
         dead_share[it] = 1.0 - arrived.mean()
         if not arrived.any():
             continue
-        ids = rows[arrived]
-        T = int(nsteps[ids].max())
-        path_cells = cells[ids, : T + 1]
-        used = np.arange(T)[None, :] < nsteps[ids][:, None]
-        src = path_cells[:, :-1][used]
-        dst = path_cells[:, 1:][used]
-        dd = _DIR_LUT[(dst // W - src // W + 1) * 3 + (dst % W - src % W + 1)]
-        ndiag = np.zeros(len(ids), dtype=np.int64)
-        np.add.at(ndiag, np.nonzero(used)[0], dd >= 4)
-        # lengths as integer move counts: equally long paths get bit-identical lengths
-        L = (nsteps[ids] - ndiag) + ndiag * _SQRT2
+        ids, L, src, dst, dd = _score(col, cells, nsteps, arrived)
         j = int(np.argmin(L))  # first of the shortest
         best_len[it] = L[j]
         mean_len[it] = L.mean()
@@ -475,25 +377,14 @@ def aco(
         # ant-cycle update over the edges of the arrived ants
         amt = np.repeat(q / np.where(L > 0, L, 1.0), nsteps[ids])
         tau = _update(tau, src, dd, dst, amt, rho)  # the same update as deposit()
-
     if best_path_ids is None:
-        from .astar import astar
-
-        try:
-            astar(grid, s_cell, t_cell, corner_cutting=bool(corner_cutting))
-            reach = "the goal is reachable, but every ant ran into a dead end"
-        except NoPathError:
-            reach = "the goal is not reachable from the start"
-        raise NoPathError(
-            f"no ant reached goal {t_cell} from start {s_cell} in {K} iterations x {M} ants: "
-            f"dead-ant share {100 * dead_share.mean():.0f}% ({reach}; corner_cutting={bool(corner_cutting)})"
-        )
+        _raise_no_ant_arrived(grid, s_cell, t_cell, K, M, dead_share, corner_cutting)
+    W = grid.width
     path = [(int(i % W), int(i // W)) for i in best_path_ids]
-    metrics = path_metrics(path)
     return AcoResult(
         path=path,
         length=float(best_key),
-        metrics=metrics,
+        metrics=path_metrics(path),
         best_length_per_iter=best_len,
         mean_length_per_iter=mean_len,
         dead_share_per_iter=dead_share,
@@ -501,4 +392,181 @@ def aco(
         seed=seed_out,
         best_iteration=best_iter,
         tau=tau,
+    )
+
+
+# --- the parts of one run ---------------------------------------------------------------------
+
+
+def memory_estimate(width: int, height: int, ants: int) -> int:
+    """Bytes the colony's per-iteration arrays take on a ``width`` x ``height`` map with
+    ``ants`` ants: each ant's tabu row over all cells and its cell list (8 bytes each), plus
+    the per-edge pheromone and weight tables.
+
+    >>> memory_estimate(20, 20, 50)
+    422800
+    """
+    n = int(width) * int(height)
+    return 8 * int(ants) * (2 * n + 1) + 8 * 8 * n * 4
+
+
+def _check_query(grid, start, goal, ants, iterations, alpha, beta, rho, q, tau0, corner_cutting, seed):
+    if not isinstance(grid, GridMap):
+        raise InvalidQueryError(f"grid must be a GridMap, got {type(grid).__name__}")
+    s_cell = grid.check_free_cell(start, "start")
+    t_cell = grid.check_free_cell(goal, "goal")
+    M = _positive_int(ants, "ants")
+    K = _positive_int(iterations, "iterations")
+    if not isinstance(corner_cutting, (bool, np.bool_)):
+        raise InvalidQueryError(f"corner_cutting must be True or False, got {corner_cutting!r}")
+    need = memory_estimate(grid.width, grid.height, M)
+    if need > MEMORY_LIMIT_BYTES:
+        raise InvalidQueryError(
+            f"ants={M} on a {grid.width}x{grid.height} map needs about {need / 2**30:.1f} GiB for the colony's "
+            f"arrays, over the limit of {MEMORY_LIMIT_BYTES / 2**30:.1f} GiB (agvpaper.planning.aco.MEMORY_LIMIT_BYTES); "
+            "use fewer ants"
+        )
+    return (s_cell, t_cell, M, K,
+            _real(alpha, "alpha", lo=0.0, what=" >= 0"),
+            _real(beta, "beta", lo=0.0, what=" >= 0"),
+            _real(rho, "rho", lo=0.0, hi=1.0, what=" in [0, 1]"),
+            _real(q, "q", lo=0.0, what=" >= 0"),
+            _real(tau0, "tau0", lo=0.0, lo_open=True, what=" > 0"),
+            bool(corner_cutting)) + _rng(seed)
+
+
+@dataclass(frozen=True)
+class _Colony:
+    """What every iteration of one run shares: the map's neighbour tables and the start."""
+
+    W: int
+    n: int
+    s: int
+    t: int
+    M: int
+    nid: np.ndarray  # (n, 8) neighbour ids, n = off the map
+    ok: np.ndarray  # (n, 8) allowed moves
+    eta_nb: np.ndarray  # (n, 8) beta * log Eta of each neighbour, -inf where not allowed
+    tau0: np.ndarray  # (n, 8) initial pheromone
+    pen0: np.ndarray  # (M * (n + 1),) tabu penalties: 0 allowed, -inf visited / off-map
+    max_steps: int
+
+    @classmethod
+    def build(cls, grid, s_cell, t_cell, M, alpha, beta, tau0, corner_cutting):
+        W, H = grid.width, grid.height
+        n = W * H
+        s = s_cell[1] * W + s_cell[0]
+        t = t_cell[1] * W + t_cell[0]
+        nid, ok = neighbour_table(grid.blocked, corner_cutting)
+        with np.errstate(divide="ignore"):
+            log_eta_b = beta * np.log(heuristic_eta(W, H, t_cell)) if beta != 0 else np.zeros(n)
+        log_eta_b = np.append(log_eta_b, -np.inf)  # the off-map sentinel
+        eta_nb = log_eta_b[nid]
+        eta_nb[~ok] = -np.inf
+        stride = n + 1
+        pen0 = np.zeros((M, stride))
+        pen0[:, n] = -np.inf
+        pen0[:, s] = -np.inf
+        return cls(W, n, s, t, M, nid, ok, eta_nb, np.where(ok, tau0, 0.0), pen0.ravel(),
+                   int((~grid.blocked).sum()))
+
+
+def _log_weights(col: _Colony, tau, alpha):
+    """log(Tau^alpha Eta^beta) of every directed edge, -inf where the move is not allowed."""
+    if alpha == 0:
+        log_tau_a = np.where(col.ok, 0.0, -np.inf)
+    else:
+        with np.errstate(divide="ignore"):
+            log_tau_a = alpha * np.log(tau)
+        log_tau_a[~col.ok] = -np.inf
+    return log_tau_a + col.eta_nb
+
+
+def _revive_zero_pheromone(col, cur, idx, pen, logw, mx, alive):
+    """A walker whose candidates all have Tau == 0 (log weight -inf) is not dead: it chooses by
+    Eta^beta alone."""
+    lost = np.flatnonzero(~alive)
+    open_ = col.ok[cur[lost]] & (pen[idx[lost]] == 0)
+    zero = open_.any(axis=1)
+    if zero.any():
+        z = lost[zero]
+        logw[z] = np.where(open_[zero], col.eta_nb[cur[z]], -np.inf)
+        mx[z] = logw[z].max(axis=1)
+        alive[z] = True
+
+
+def _walk(col: _Colony, logw_table, rng, revive: bool):
+    """One iteration's walks, all ants in lockstep (after ``step`` moves each walker has made
+    exactly ``step``). ``revive``: let walkers stuck on zero pheromone choose by Eta alone
+    (alpha != 0). Returns ``(cells, nsteps, arrived)``: ``cells[a, i]`` is ant a's i-th cell."""
+    M, s, t, stride = col.M, col.s, col.t, col.n + 1
+    rows = np.arange(M)
+    pen = col.pen0.copy()
+    cells = np.empty((M, col.max_steps), dtype=np.int64)
+    cells[:, 0] = s
+    nsteps = np.zeros(M, dtype=np.int64)  # moves made by the ants that arrived
+    arrived = np.full(M, s == t)
+    walkers = rows[:0] if s == t else rows
+    cur = np.full(walkers.size, s, dtype=np.int64)
+    base = walkers[:, None] * stride
+    step = 0
+    while walkers.size:
+        nb = col.nid[cur]
+        idx = base + nb
+        logw = logw_table[cur] + pen[idx]
+        mx = logw.max(axis=1)
+        alive = mx > -np.inf
+        if not alive.all():
+            if revive:
+                _revive_zero_pheromone(col, cur, idx, pen, logw, mx, alive)
+            if not alive.all():  # ants with no unvisited free neighbour die here
+                walkers, cur, nb, logw, mx, base = (
+                    walkers[alive], cur[alive], nb[alive], logw[alive], mx[alive], base[alive])
+                if not walkers.size:
+                    break
+        cum = np.exp(logw - mx[:, None]).cumsum(axis=1)
+        total = cum[:, -1]
+        # r < total strictly (r * total can round up to total when total is a power of 2)
+        r = np.minimum(rng.random(walkers.size) * total, np.nextafter(total, 0.0))
+        k = (cum > r[:, None]).argmax(axis=1)
+        nxt = nb[rows[: walkers.size], k]
+        step += 1
+        cells[walkers, step] = nxt
+        pen[base[:, 0] + nxt] = -np.inf
+        done = nxt == t
+        if done.any():
+            arrived[walkers[done]] = True
+            nsteps[walkers[done]] = step
+            keep = ~done
+            walkers, nxt, base = walkers[keep], nxt[keep], base[keep]
+        cur = nxt
+    return cells, nsteps, arrived
+
+
+def _score(col: _Colony, cells, nsteps, arrived):
+    """The arrived ants' ids, path lengths and traversed edges ``(src, dst, direction)``."""
+    W = col.W
+    ids = np.arange(col.M)[arrived]
+    T = int(nsteps[ids].max())
+    path_cells = cells[ids, : T + 1]
+    used = np.arange(T)[None, :] < nsteps[ids][:, None]
+    src = path_cells[:, :-1][used]
+    dst = path_cells[:, 1:][used]
+    dd = _DIR_LUT[(dst // W - src // W + 1) * 3 + (dst % W - src % W + 1)]
+    ndiag = np.zeros(len(ids), dtype=np.int64)
+    np.add.at(ndiag, np.nonzero(used)[0], dd >= 4)
+    # lengths as integer move counts: equally long paths get bit-identical lengths
+    L = (nsteps[ids] - ndiag) + ndiag * _SQRT2
+    return ids, L, src, dst, dd
+
+
+def _raise_no_ant_arrived(grid, s_cell, t_cell, K, M, dead_share, corner_cutting):
+    try:
+        astar(grid, s_cell, t_cell, corner_cutting=corner_cutting)
+        reach = "the goal is reachable, but every ant ran into a dead end"
+    except NoPathError:
+        reach = "the goal is not reachable from the start"
+    raise NoPathError(
+        f"no ant reached goal {t_cell} from start {s_cell} in {K} iterations x {M} ants: "
+        f"dead-ant share {100 * dead_share.mean():.0f}% ({reach}; corner_cutting={corner_cutting})"
     )
