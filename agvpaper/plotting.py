@@ -11,6 +11,7 @@ from typing import Sequence
 
 import numpy as np
 
+from .errors import InvalidQueryError
 from .grid import GridMap, cell_centre
 
 __all__ = ["plot_grid", "plot_path", "plot_cells_path", "plot_planner_path", "new_axes", "PLANNER_STYLES", "planner_style"]
@@ -41,7 +42,7 @@ def planner_style(planner: str) -> dict[str, str]:
     try:
         return dict(PLANNER_STYLES[planner])
     except KeyError:
-        raise KeyError(f"no style for planner {planner!r}; known: {', '.join(PLANNER_STYLES)}") from None
+        raise InvalidQueryError(f"no style for planner {planner!r}; known: {', '.join(PLANNER_STYLES)}") from None
 
 
 def new_axes(grid: GridMap | None = None, *, size: float = 4.5, ncols: int = 1, nrows: int = 1):

@@ -25,6 +25,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..errors import InvalidQueryError
+
 __all__ = [
     "t_astar",
     "t_improved_astar",
@@ -42,9 +44,9 @@ PAPER_NC = 100
 def _nodes(n, name: str = "n") -> np.ndarray:
     arr = np.asarray(n, dtype=float)
     if not np.all(np.isfinite(arr)):
-        raise ValueError(f"{name} must be finite, got {n!r}")
+        raise InvalidQueryError(f"{name} must be finite, got {n!r}")
     if np.any(arr < 1):
-        raise ValueError(f"{name} (number of map nodes) must be >= 1, got {n!r}")
+        raise InvalidQueryError(f"{name} (number of map nodes) must be >= 1, got {n!r}")
     return arr
 
 
@@ -138,7 +140,7 @@ def t_ant_colony(n, m, nc=PAPER_NC) -> np.ndarray:
     m = np.asarray(m, dtype=float)
     nc = np.asarray(nc, dtype=float)
     if np.any(m < 0) or np.any(nc < 0):
-        raise ValueError(f"ants m and iterations nc must be >= 0, got m={m!r}, nc={nc!r}")
+        raise InvalidQueryError(f"ants m and iterations nc must be >= 0, got m={m!r}, nc={nc!r}")
     return m * nc * n * (n + 1.0) / 2.0
 
 
@@ -234,10 +236,10 @@ def fit_loglog_slope(n, t) -> tuple[float, float]:
     x = np.asarray(n, dtype=float).ravel()
     y = np.asarray(t, dtype=float).ravel()
     if x.shape != y.shape:
-        raise ValueError(f"n and t must have the same length, got {x.size} and {y.size}")
+        raise InvalidQueryError(f"n and t must have the same length, got {x.size} and {y.size}")
     if not (np.all(np.isfinite(x)) and np.all(np.isfinite(y)) and np.all(x > 0) and np.all(y > 0)):
-        raise ValueError("n and t must be positive and finite for a log-log fit")
+        raise InvalidQueryError("n and t must be positive and finite for a log-log fit")
     if np.unique(x).size < 2:
-        raise ValueError("a slope needs at least two distinct values of n")
+        raise InvalidQueryError("a slope needs at least two distinct values of n")
     slope, intercept = np.polyfit(np.log(x), np.log(y), 1)
     return float(slope), float(intercept)

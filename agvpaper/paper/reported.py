@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from functools import lru_cache
 
+from ..errors import InvalidQueryError
 from .locations import paper_dir
 
 __all__ = ["reported", "reported_value", "queries"]
@@ -26,7 +27,7 @@ def reported_value(table: str, query: str, algorithm: str, metric: str) -> float
     df = _load()
     row = df[(df.table == table) & (df["query"] == query) & (df.algorithm == algorithm) & (df.metric == metric)]
     if len(row) != 1:
-        raise KeyError(f"no single reported value for {(table, query, algorithm, metric)}")
+        raise InvalidQueryError(f"no single reported value for {(table, query, algorithm, metric)}")
     return float(row.value.iloc[0])
 
 

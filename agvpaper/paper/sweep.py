@@ -4,8 +4,8 @@ The paper models run time by operation counts (:mod:`agvpaper.paper.complexity`)
 measures instead: it runs the planners on seeded random square maps of growing size and several
 obstacle densities, and times the paper's two queries on the 20x20 maps, recording what the
 searches did (expanded nodes, heap pushes) and how long they took (median wall time over
-repeats). The results are cached as CSV in ``data/results/`` (``complexity_sweep.csv``,
-``table4_timings.csv``); the notebook and ``python -m agvpaper reproduce`` read the cache, and
+repeats). The results are cached as CSV in ``data/results/`` (``complexity-sweep.csv``,
+``table4-timings.csv``); the notebook and ``python -m agvpaper reproduce`` read the cache, and
 ``reproduce --rerun`` recomputes it.
 
 Random maps
@@ -26,10 +26,18 @@ from dataclasses import dataclass
 from typing import Callable, Iterable, Sequence
 
 import numpy as np
+from scipy import ndimage
 
-from ..planning.astar import astar
 from ..errors import AgvPaperError, InvalidQueryError, NoPathError
 from ..grid import Cell, GridMap
+from ..mapio import read_map
+from ..planning.aco import aco
+from ..planning.astar import astar
+from ..planning.keypoints import improved_astar
+from .locations import maps_dir, results_dir
+from .registry import save_table
+from .reported import queries
+from .variants import VARIANTS
 
 __all__ = [
     "RandomQuery",
@@ -71,7 +79,6 @@ TABLE4_COLUMNS = ["map", "query", "algorithm", "found", "length", "turns", "repe
 @dataclass(frozen=True)
 class RandomQuery:
     """A seeded random square map with a connected, far-apart start and goal."""
-
     grid: GridMap
     start: Cell
     goal: Cell
@@ -117,8 +124,6 @@ def random_square_map(size: int, density: float, seed: int) -> RandomQuery:
     >>> astar(q.grid, q.start, q.goal).length > 60    # spans the map
     True
     """
-    from scipy import ndimage
-
     if isinstance(size, bool) or int(size) != size or size < 2:
         raise InvalidQueryError(f"map size must be an integer >= 2, got {size!r}")
     size = int(size)
@@ -151,7 +156,7 @@ def median_time(fn: Callable[[], object], repeats: int) -> tuple[float, object]:
     (42, True)
     """
     if repeats < 1:
-        raise ValueError(f"repeats must be >= 1, got {repeats!r}")
+        raise InvalidQueryError(f"repeats must be >= 1, got {repeats!r}")
     times = []
     out = None
     for _ in range(int(repeats)):
@@ -241,8 +246,6 @@ def sweep_improved(
     Same maps and columns as :func:`sweep_astar`; ``expanded`` and ``pushes`` are those of the
     underlying A* search, ``length`` the key-point path's.
     """
-    from ..planning.keypoints import improved_astar
-
     improved_astar(GridMap.empty(3, 3), (0, 0), (2, 2))  # compile / warm up
     rows = []
     for q in _queries(sizes, densities, seeds):
@@ -278,8 +281,6 @@ def sweep_aco(
     maps a side length to a smaller iteration count, for maps where the full run would not fit
     the budget; the ``iterations`` column records what was run.
     """
-    from ..planning.aco import aco
-
     aco(GridMap.empty(4, 4), (0, 0), (3, 3), ants=2, iterations=2, seed=0)  # warm up
     cap = dict(iteration_cap or {})
     rows = []
@@ -319,26 +320,22 @@ def run_sweep(*, algorithms: Sequence[str] = ("astar", "dijkstra", "improved", "
         elif alg == "aco":
             rows += sweep_aco(**aco_kwargs)
         else:
-            raise ValueError(f"unknown algorithm {alg!r}")
+            raise InvalidQueryError(f"unknown algorithm {alg!r}")
         if progress:
             print(f"  sweep {alg}: {time.perf_counter() - t0:.1f} s", flush=True)
     return pd.DataFrame(rows, columns=SWEEP_COLUMNS)
 
 
 def rerun_sweep():
-    """Recompute ``data/results/complexity_sweep.csv`` (a few minutes on two cores)."""
-    from .registry import save_table
-
-    return save_table(run_sweep(progress=True), "complexity_sweep", float_format="%.6g")
+    """Recompute ``data/results/complexity-sweep.csv`` (a few minutes on two cores)."""
+    return save_table(run_sweep(progress=True), "complexity-sweep", float_format="%.6g")
 
 
 def load_sweep():
-    """The cached sweep, ``data/results/complexity_sweep.csv``, as a DataFrame."""
+    """The cached sweep, ``data/results/complexity-sweep.csv``, as a DataFrame."""
     import pandas as pd
 
-    from .locations import results_dir
-
-    path = results_dir() / "complexity_sweep.csv"
+    path = results_dir() / "complexity-sweep.csv"
     if not path.exists():
         raise FileNotFoundError(f"{path} is missing; run 'python -m agvpaper reproduce --rerun --only fig13-complexity-measured'")
     return pd.read_csv(path)
@@ -349,9 +346,6 @@ def load_sweep():
 
 def table4_maps() -> dict[str, GridMap]:
     """The 20x20 maps Table 4 is timed on: the canonical ones and any ``paper_reconstructed*``."""
-    from ..mapio import read_map
-    from .locations import maps_dir
-
     d = maps_dir()
     names = sorted(p for p in d.glob("canonical_aco_20x20_*.txt")) + sorted(d.glob("paper_reconstructed*.txt"))
     return {p.stem: read_map(p) for p in names}
@@ -385,14 +379,9 @@ def time_paper_queries(
     """
     import pandas as pd
 
-    from ..planning.aco import aco
-    from ..planning.keypoints import improved_astar
-    from .reported import queries
-
     maps = table4_maps() if maps is None else maps
-    from .variants import VARIANTS
 
-    per_query = {q: dict(line_of_sight=v.line_of_sight, mode=v.mode, **v.astar_options()) for q, v in VARIANTS.items()}
+    per_query = {q: v.improved_options() for q, v in VARIANTS.items()}
     if improved_options is not None:
         per_query = {q: dict(improved_options) for q in per_query}
     aopt = {} if aco_options is None else dict(aco_options)
@@ -430,19 +419,15 @@ def time_paper_queries(
 
 
 def rerun_table4_timings():
-    """Recompute ``data/results/table4_timings.csv``."""
-    from .registry import save_table
-
-    return save_table(time_paper_queries(), "table4_timings", float_format="%.6g")
+    """Recompute ``data/results/table4-timings.csv``."""
+    return save_table(time_paper_queries(), "table4-timings", float_format="%.6g")
 
 
 def load_table4_timings():
-    """The cached Table 4 timings, ``data/results/table4_timings.csv``."""
+    """The cached Table 4 timings, ``data/results/table4-timings.csv``."""
     import pandas as pd
 
-    from .locations import results_dir
-
-    path = results_dir() / "table4_timings.csv"
+    path = results_dir() / "table4-timings.csv"
     if not path.exists():
         raise FileNotFoundError(f"{path} is missing; run 'python -m agvpaper reproduce --rerun --only table4_comparison'")
     return pd.read_csv(path)
