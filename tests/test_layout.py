@@ -1,0 +1,107 @@
+"""The package's architecture, checked: what each layer may import, module and function sizes,
+and the public API."""
+
+from __future__ import annotations
+
+import ast
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+import agvpaper
+
+PACKAGE = Path(agvpaper.__file__).resolve().parent
+MAX_MODULE_LINES = 600
+MAX_FUNCTION_LINES = 80
+
+#: The public API of agvpaper 0.1 (every name of its ``__all__``): it must stay importable.
+API_0_1 = {
+    "AcoResult", "aco", "AgvPaperError", "Cell", "DIRECTIONS", "GridMap", "InvalidQueryError",
+    "MapFormatError", "NoPathError", "PathMetrics", "PlanResult", "Scenario", "SearchEvent", "as_cell",
+    "astar", "cell_centre", "cell_of_point", "path_metrics", "read_map", "read_movingai_map",
+    "read_movingai_scenarios", "write_map", "Turn", "turn_instructions", "standardize_obstacles",
+    "obstacle_rectangles", "path_clearance", "ImprovedResult", "improved_astar", "key_point_trace",
+    "select_key_points", "line_of_sight", "blocking_cells",
+}
+
+
+def _modules(sub: str = "") -> list[Path]:
+    return sorted((PACKAGE / sub).rglob("*.py"))
+
+
+def _loaded_after(code: str) -> set[str]:
+    out = subprocess.run([sys.executable, "-c", code + "\nimport sys\nprint(' '.join(sorted(sys.modules)))"],
+                         capture_output=True, text=True, check=True)
+    return set(out.stdout.split())
+
+
+def test_public_api_is_importable_as_in_0_1():
+    assert API_0_1 <= set(agvpaper.__all__)
+    for name in agvpaper.__all__:
+        assert hasattr(agvpaper, name), name
+
+
+def test_import_agvpaper_loads_neither_pandas_nor_matplotlib():
+    mods = _loaded_after("import agvpaper")
+    assert not {m for m in mods if m.split(".")[0] in ("pandas", "matplotlib")}
+
+
+def test_planning_imports_no_pandas_matplotlib_or_paper():
+    names = [f"agvpaper.planning.{p.stem}" for p in _modules("planning") if p.stem != "__init__"]
+    mods = _loaded_after("\n".join(f"import {n}" for n in names))
+    bad = {m for m in mods if m.split(".")[0] in ("pandas", "matplotlib") or m.startswith("agvpaper.paper")}
+    assert not bad
+
+
+@pytest.mark.parametrize("path", _modules(), ids=lambda p: str(p.relative_to(PACKAGE)))
+def test_module_size(path):
+    assert len(path.read_text().splitlines()) <= MAX_MODULE_LINES
+
+
+def _is_compiled(fn: ast.FunctionDef) -> bool:
+    for d in fn.decorator_list:
+        target = d.func if isinstance(d, ast.Call) else d
+        name = getattr(target, "id", getattr(target, "attr", ""))
+        if name in ("njit", "jit", "kernel"):
+            return True
+    return False
+
+
+def _code_lines(fn: ast.FunctionDef, source_lines: list[str]) -> int:
+    skip = set()
+    body = fn.body
+    if body and isinstance(body[0], ast.Expr) and isinstance(getattr(body[0], "value", None), ast.Constant):
+        skip = set(range(body[0].lineno, body[0].end_lineno + 1))
+    return sum(1 for i in range(fn.lineno, fn.end_lineno + 1)
+               if i not in skip and source_lines[i - 1].strip() and not source_lines[i - 1].strip().startswith("#"))
+
+
+def test_function_size():
+    too_long = []
+    for path in _modules():
+        src = path.read_text()
+        lines = src.splitlines()
+        for node in ast.walk(ast.parse(src)):
+            if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)) and not _is_compiled(node):
+                n = _code_lines(node, lines)
+                if n > MAX_FUNCTION_LINES:
+                    too_long.append(f"{path.relative_to(PACKAGE)}:{node.lineno} {node.name} ({n} lines)")
+    assert not too_long
+
+
+def test_own_modules_are_imported_at_the_top():
+    """Function-local imports of the package's own modules hide dependencies; none is needed to
+    break a cycle (the artefact registry discovers its generator modules with importlib)."""
+    local = []
+    for path in _modules():
+        tree = ast.parse(path.read_text())
+        for fn in ast.walk(tree):
+            if isinstance(fn, (ast.FunctionDef, ast.AsyncFunctionDef)):
+                for node in ast.walk(fn):
+                    if isinstance(node, ast.ImportFrom) and (node.level > 0 or (node.module or "").startswith("agvpaper")):
+                        if path.name == "registry.py" and node.module is None and node.names[0].name == "artefacts":
+                            continue  # importing the generator package itself, to list its modules
+                        local.append(f"{path.relative_to(PACKAGE)}:{node.lineno}")
+    assert not local
