@@ -15,7 +15,10 @@ import math
 import numpy as np
 
 from ..errors import InvalidQueryError, NoPathError
-from ..grid import GridMap
+from ..grid import GridMap, as_cell
+from ..planning.astar import DIRECTIONS
+from ..planning.keypoints import select_key_points
+from ..planning.metrics import path_metrics
 
 __all__ = ["shortest_path_dag", "turn_range_of_shortest_paths", "shortest_paths", "keypoint_range_of_shortest_paths"]
 
@@ -35,8 +38,6 @@ def _check_dag_options(options) -> tuple[int, bool]:
 def _grid_moves(grid: GridMap, connectivity: int, corner_cutting: bool):
     """Every allowed move ``(u, v, k, cost)`` of :func:`agvpaper.planning.astar`'s graph (cells as flat
     indices ``y * W + x``, ``k`` the index of the move in :data:`agvpaper.planning.astar.DIRECTIONS`)."""
-    from ..planning.astar import DIRECTIONS
-
     b = grid.blocked
     H, W = b.shape
     moves = []
@@ -95,7 +96,6 @@ def shortest_path_dag(grid: GridMap, start, goal, **astar_options):
     from scipy.sparse import csr_matrix
     from scipy.sparse.csgraph import dijkstra
 
-    from ..grid import as_cell
 
     conn, cc = _check_dag_options(astar_options)
     if not isinstance(grid, GridMap):
@@ -149,7 +149,6 @@ def turn_range_of_shortest_paths(grid: GridMap, start, goal, **astar_options) ->
     (1, 3, 6)
     """
     dag, _ = shortest_path_dag(grid, start, goal, **astar_options)
-    from ..grid import as_cell
 
     s, t = as_cell(start, "start"), as_cell(goal, "goal")
     if s == t:
@@ -193,7 +192,6 @@ def shortest_paths(grid: GridMap, start, goal, *, limit: int | None = None, **as
     [[(0, 0), (1, 0), (1, 1)], [(0, 0), (0, 1), (1, 1)]]
     """
     dag, _ = shortest_path_dag(grid, start, goal, **astar_options)
-    from ..grid import as_cell
 
     s, t = as_cell(start, "start"), as_cell(goal, "goal")
     count = 0
@@ -240,8 +238,6 @@ def keypoint_range_of_shortest_paths(grid: GridMap, start, goal, *, line_of_sigh
     """
     import pandas as pd
 
-    from ..planning.keypoints import select_key_points
-    from ..planning.metrics import path_metrics
 
     _lo, _hi, n = turn_range_of_shortest_paths(grid, start, goal, **astar_options)
     if n > limit:
