@@ -2,13 +2,10 @@
 
 from __future__ import annotations
 
-
-
-from ...planning.astar import DIRECTIONS, PlanResult, astar
-from ..registry import save_figure
 from ...grid import GridMap, cell_centre
-from ...plotting import plot_cells_path, plot_grid
-from ..registry import Artefact, figure_builder
+from ...planning.astar import DIRECTIONS, PlanResult, astar
+from ...plotting import plot_cells_path, plot_grid, planner_style
+from ..registry import artefact
 
 __all__ = ["worked_example_map", "worked_example", "tables_frame", "events_frame", "fig01_children_directions", "fig02_worked_example"]
 
@@ -21,11 +18,12 @@ def worked_example_map() -> GridMap:
     return GridMap.from_rectangles(7, 5, [(3, 0, 1, 4)], name="worked example")
 
 
-def worked_example(**astar_options) -> PlanResult:
-    """A* with ``trace=True`` on :func:`worked_example_map` (paper's options by default)."""
+def worked_example(start=WORKED_START, goal=WORKED_GOAL, **astar_options) -> PlanResult:
+    """A* with ``trace=True`` on :func:`worked_example_map` from ``start`` to ``goal`` (paper's
+    options by default)."""
     opts = dict(connectivity=8, corner_cutting=False, heuristic="euclidean")
     opts.update(astar_options)
-    return astar(worked_example_map(), WORKED_START, WORKED_GOAL, trace=True, **opts)
+    return astar(worked_example_map(), start, goal, trace=True, **opts)
 
 
 def events_frame(result: PlanResult):
@@ -59,7 +57,8 @@ def tables_frame(result: PlanResult, steps: int):
     return pd.DataFrame(rows)
 
 
-def fig01_children_directions(save: bool = True):
+@artefact("fig01-children-directions", kind="figure", description="Fig. 1: the eight children directions")
+def fig01_children_directions():
     """Fig. 1: the eight children of a parent node, in generation order, with their step costs."""
     import matplotlib.pyplot as plt
 
@@ -77,18 +76,19 @@ def fig01_children_directions(save: bool = True):
         ax.text(cx, cy - 0.22, f"cost {cost}", ha="center", va="center", fontsize=7)
     ax.set_title("Fig. 1: children of a node (generation order)", fontsize=9)
     fig.tight_layout()
-    if save:
-        save_figure(fig, "fig01-children-directions")
     return fig
 
 
-def fig02_worked_example(save: bool = True):
+@artefact("fig02-astar-worked-example", kind="figure",
+          description="Figs. 2-3: open/close tables on a worked example")
+def fig02_worked_example(start=WORKED_START, goal=WORKED_GOAL):
     """Figs. 2-3 on the worked example: closed nodes numbered in closing order, the final
     open table shaded, and the path."""
     import matplotlib.pyplot as plt
 
     g = worked_example_map()
-    r = worked_example()
+    r = worked_example(start, goal)
+
     open_rows, closed = r.tables(r.expanded)
     fig, ax = plt.subplots(figsize=(5.6, 4.2))
     plot_grid(ax, g, ticks=1)
@@ -100,22 +100,11 @@ def fig02_worked_example(save: bool = True):
     for e in r.events:
         if e.kind == "close":
             ax.text(e.cell[0] + 0.5, e.cell[1] + 0.3, f"F={e.f:.2f}", ha="center", va="center", fontsize=5.5)
-    plot_cells_path(ax, r.path, color="tab:red", label=f"A* path, length {r.length:.3f}")
+    style = planner_style("astar")
+    plot_cells_path(ax, r.path, color=style["color"], marker=style["marker"], label=f"A* path, length {r.length:.3f}")
     ax.legend(loc="upper left", fontsize=7)
     ax.set_title(f"A*: {r.expanded} nodes closed (orange, in order), {len(open_rows)} left open (cyan)", fontsize=8)
     fig.tight_layout()
-    if save:
-        save_figure(fig, "fig02-astar-worked-example")
     return fig
-
-
-
-
-ARTEFACTS = [
-    Artefact("fig01-children-directions", "figure", "Fig. 1: the eight children directions",
-             figure_builder(fig01_children_directions, "fig01-children-directions")),
-    Artefact("fig02-astar-worked-example", "figure", "Figs. 2-3: open/close tables on a worked example",
-             figure_builder(fig02_worked_example, "fig02-astar-worked-example")),
-]
 
 

@@ -4,7 +4,8 @@ line-of-sight counterexamples."""
 
 from __future__ import annotations
 
-from ..registry import save_figure, save_table
+from ...grid import GridMap, cell_centre
+from ...mapio import read_map
 from ...planning.geometry import (
     blocking_cells,
     cell_vertices,
@@ -17,13 +18,11 @@ from ...planning.geometry import (
     segments_cross_as_printed,
     segments_cross_strict,
 )
-from ...grid import GridMap, cell_centre
 from ...planning.keypoints import improved_astar, key_point_trace, select_key_points
-from ...mapio import read_map
 from ...planning.metrics import path_metrics
-from ..locations import maps_dir, results_dir
-from ...plotting import plot_cells_path, plot_grid
-from ..registry import Artefact, figure_builder
+from ...plotting import plot_cells_path, plot_grid, planner_style
+from ..locations import maps_dir
+from ..registry import artefact
 
 __all__ = [
     "FIG4_CASES",
@@ -39,6 +38,7 @@ __all__ = [
     "trace_map",
     "trace_path",
     "trace_frame",
+    "trace_frame_safe",
     "fig07_keypoint_trace",
     "leftover_map",
     "leftover_path",
@@ -81,7 +81,9 @@ def _label(ax, p, text, dx=0.12, dy=0.12, **kw):
     ax.text(p[0] + dx, p[1] + dy, text, fontsize=9, **kw)
 
 
-def fig04_two_sides_test(save: bool = True):
+@artefact("fig04-two-sides-test", kind="figure",
+          description="Fig. 4 redrawn: the two-sides test with the computed a, b")
+def fig04_two_sides_test():
     """Fig. 4 redrawn: the vectors Q0Q1, Q0Q2, Q0Q3 with the computed ``a``, ``b`` and verdict."""
     import matplotlib.pyplot as plt
 
@@ -92,18 +94,20 @@ def fig04_two_sides_test(save: bool = True):
         _arrow(ax, q0, q1, "k")
         _arrow(ax, q0, q2, "tab:blue")
         _arrow(ax, q0, q3, "tab:red")
-        for name, p in (("Q0", q0), ("Q1", q1), ("Q2", q2), ("Q3", q3)):
+        _label(ax, q0, "Q0", dx=-0.42, dy=-0.3)     # the origin: left below, clear of the arrows
+        for name, p in (("Q1", q1), ("Q2", q2), ("Q3", q3)):
             _label(ax, p, f"{name} {p}")
+
         ax.set_title(f"{v['panel']}\na = Q0Q1×Q0Q2 = {v['a']}, b = Q0Q1×Q0Q3 = {v['b']}: "
                      f"a·b = {v['a*b']} → {v['verdict']}", fontsize=8.5)
         ax.set_xlim(-0.6, 5.4)
         ax.set_ylim(-1.8, 3.8)
         ax.set_aspect("equal")
+        ax.set_xlabel("x")
+        ax.set_ylabel("y")
         ax.grid(color="0.92")
     fig.suptitle("Fig. 4 (redrawn): the side of a line from the z of the cross product (Eqs. 6-7), y up", fontsize=10)
     fig.tight_layout()
-    if save:
-        save_figure(fig, "fig04-two-sides-test")
     return fig
 
 
@@ -132,7 +136,9 @@ def fig05_values() -> list[dict]:
     return out
 
 
-def fig05_segment_intersection(save: bool = True):
+@artefact("fig05-segment-intersection", kind="figure",
+          description="Fig. 5 redrawn: segment intersection with c1..c4 (and the misprint of Eqs. 8-9)")
+def fig05_segment_intersection():
     """Fig. 5 redrawn with the computed ``c1..c4``; panel (c) shows the misprint of Eqs. 8-9."""
     import matplotlib.pyplot as plt
 
@@ -151,7 +157,11 @@ def fig05_segment_intersection(save: bool = True):
                f"Eqs. 8-9 as printed: c1 = P3P2×P3P4 = {v['c1 printed']}, c2 = P3P2×P3P1 = {v['c2 printed']}\n"
                f"→ crossing: {v['cross (Eqs. 8-9 as printed)']}")
         ax.set_title(title, fontsize=9)
-        ax.set_xlabel(txt, fontsize=7.5, loc="left")
+        ax.set_xlabel("x")
+        ax.set_ylabel("y")
+        ax.annotate(txt, (0, 0), xycoords="axes fraction", xytext=(0, -36), textcoords="offset points",
+                    fontsize=7.5, ha="left", va="top")
+
         xs = [p[0] for p in (p1, p2, p3, p4)]
         ys = [p[1] for p in (p1, p2, p3, p4)]
         ax.set_xlim(min(xs) - 1, max(xs) + 1)
@@ -160,8 +170,6 @@ def fig05_segment_intersection(save: bool = True):
         ax.grid(color="0.92")
     fig.suptitle("Fig. 5 (redrawn): two segments cross when each separates the other's end points (Eqs. 8-11)",
                  fontsize=10)
-    if save:
-        save_figure(fig, "fig05-segment-intersection")
     return fig
 
 
@@ -210,7 +218,13 @@ def _fmt(v):
     return f"{float(v):g}"
 
 
-def fig06_obstacle_diagonals(save: bool = True):
+#: Where the labels of A, B, C sit relative to their points (in data units).
+_FIG6_LABEL_OFFSETS = {"A": (0.1, -0.38), "B": (0.12, 0.12), "C": (0.12, -0.38)}
+
+
+@artefact("fig06-obstacle-diagonals", kind="figure",
+          description="Fig. 6 redrawn: an obstacle's diagonals with w1..w4")
+def fig06_obstacle_diagonals():
     """Fig. 6 redrawn: obstacle vertices N, M, Q, P, the diagonals, segment AC and ``w1..w4``."""
     import matplotlib.pyplot as plt
     from matplotlib.patches import Rectangle
@@ -229,7 +243,7 @@ def fig06_obstacle_diagonals(save: bool = True):
         ax.plot(*zip(A, B, C), color="0.5", lw=1.2, marker="o", markersize=4)
         ax.plot(*zip(A, C), color="tab:red" if v["hit"] else "tab:green", lw=2)
         for name, p in (("A", A), ("B", B), ("C", C)):
-            _label(ax, p, f"{name} {p}")
+            _label(ax, p, f"{name} {p}", *_FIG6_LABEL_OFFSETS[name])
         lines = []
         for d in ("NQ", "PM"):
             w1, w2, w3, w4 = v[d]
@@ -239,15 +253,15 @@ def fig06_obstacle_diagonals(save: bool = True):
         ax.text(0.02, 0.98, "\n".join(lines), transform=ax.transAxes, fontsize=7.5, va="top",
                 bbox=dict(facecolor="white", edgecolor="0.7", alpha=0.9))
         ax.set_title(v["panel"], fontsize=9.5)
-        ax.set_xlim(0, 5)
+        ax.set_xlim(0, 6)
         ax.set_ylim(0, 5.6)
         ax.set_aspect("equal")
+        ax.set_xlabel("x")
+        ax.set_ylabel("y")
         ax.grid(color="0.92")
     fig.suptitle("Fig. 6 (redrawn): AC meets an obstacle when it strictly crosses a diagonal (Eqs. 12-15)",
                  fontsize=10)
     fig.tight_layout()
-    if save:
-        save_figure(fig, "fig06-obstacle-diagonals")
     return fig
 
 
@@ -262,16 +276,18 @@ def trace_map() -> GridMap:
     return GridMap.from_rectangles(10, 8, [(2, 2, 2, 3), (6, 0, 1, 4), (5, 6, 3, 1)], name="fig07-trace")
 
 
-def trace_path() -> list:
-    """The A* path (default options) on :func:`trace_map` from (0, 0) to (9, 7)."""
-    return improved_astar(trace_map(), TRACE_START, TRACE_GOAL).astar_path
+def trace_path(start=TRACE_START, goal=TRACE_GOAL) -> list:
+    """The A* path (default options) on :func:`trace_map` from ``start`` to ``goal``."""
+    return improved_astar(trace_map(), start, goal).astar_path
 
 
-def trace_frame(line_of_sight: str = "paper", mode: str = "paper", save: bool = False):
-    """The Fig. 7 loop step by step as a DataFrame (CSV ``fig07-keypoint-trace-<los>``)."""
+@artefact("fig07-keypoint-trace-paper", kind="table",
+          description="Fig. 7 loop traced step by step, the paper's line of sight")
+def trace_frame(line_of_sight: str = "paper", mode: str = "paper", start=TRACE_START, goal=TRACE_GOAL):
+    """The Fig. 7 loop on :func:`trace_path` step by step as a DataFrame."""
     import pandas as pd
 
-    steps = key_point_trace(trace_map(), trace_path(), line_of_sight=line_of_sight, mode=mode)
+    steps = key_point_trace(trace_map(), trace_path(start, goal), line_of_sight=line_of_sight, mode=mode)
     df = pd.DataFrame(
         {
             "step": [s.step for s in steps],
@@ -284,18 +300,34 @@ def trace_frame(line_of_sight: str = "paper", mode: str = "paper", save: bool = 
             "points before": [len(s.points) for s in steps],
         }
     )
-    if save:
-        save_table(df, f"fig07-keypoint-trace-{line_of_sight}")
     return df
 
 
+@artefact("fig07-keypoint-trace-safe", kind="table",
+          description="Fig. 7 loop traced step by step, the safe line of sight")
+def trace_frame_safe(mode: str = "paper", start=TRACE_START, goal=TRACE_GOAL):
+    """:func:`trace_frame` with ``line_of_sight="safe"``."""
+    return trace_frame("safe", mode, start, goal)
+
+
+def _cells_path(ax, planner, cells, **kwargs):
+    style = planner_style(planner)
+    kwargs.setdefault("marker", style["marker"])
+    return plot_cells_path(ax, cells, color=style["color"], **kwargs)
+
+
 def _draw_case(ax, grid, astar_path, keys_by_label, title, *, label_points=False):
+    """``keys_by_label`` maps a legend label to ``(planner, key points)``; later entries are
+    drawn thinner on top, and a planner drawn a second time is dashed."""
     plot_grid(ax, grid)
-    plot_cells_path(ax, astar_path, color="0.55", linewidth=1.0, markersize=3, label="A* path", ls=":")
-    colors = ("tab:red", "tab:blue", "tab:green")
-    widths = (2.6, 1.6, 1.2)
-    for (label, keys), color, lw in zip(keys_by_label.items(), colors, widths):
-        plot_cells_path(ax, keys, color=color, linewidth=lw, markersize=5, label=label)
+    _cells_path(ax, "astar", astar_path, linewidth=1.0, markersize=3, label="A* path", ls=":")
+    seen: set[str] = set()
+    for k, (label, (planner, keys)) in enumerate(keys_by_label.items()):
+        ls = "--" if planner in seen else "-"
+        seen.add(planner)
+        _cells_path(ax, planner, keys, linewidth=(2.6, 1.4)[min(k, 1)], ls=ls, markersize=(6, 4)[min(k, 1)],
+                    label=label)
+
     if label_points:
         for k, c in enumerate(astar_path, start=1):
             x, y = cell_centre(c)
@@ -304,11 +336,13 @@ def _draw_case(ax, grid, astar_path, keys_by_label, title, *, label_points=False
     ax.legend(fontsize=7, loc="upper left", framealpha=0.9)
 
 
-def fig07_keypoint_trace(save: bool = True):
+@artefact("fig07-keypoint-trace", kind="figure",
+          description="Fig. 7 loop on a 10x8 map: A* path and key points (paper, safe)")
+def fig07_keypoint_trace(start=TRACE_START, goal=TRACE_GOAL):
     """The Fig. 7 loop on :func:`trace_map`: the A* path (labelled P1..Pn) and its key points."""
     import matplotlib.pyplot as plt
 
-    g, path = trace_map(), trace_path()
+    g, path = trace_map(), trace_path(start, goal)
     kp = select_key_points(g, path, line_of_sight="paper", mode="paper")
     ks = select_key_points(g, path, line_of_sight="safe", mode="paper")
     fig, axes = plt.subplots(1, 2, figsize=(11, 5.6), layout="constrained")
@@ -317,12 +351,11 @@ def fig07_keypoint_trace(save: bool = True):
                label_points=True)
     mp, ms = path_metrics(kp), path_metrics(ks)
     _draw_case(axes[1], g, path,
-               {f"Fig. 7, line_of_sight='paper': {mp.nodes} nodes, {mp.length:.3f}, {mp.turns} turns": kp,
-                f"Fig. 7, line_of_sight='safe': {ms.nodes} nodes, {ms.length:.3f}, {ms.turns} turns": ks},
+               {f"Fig. 7, line_of_sight='paper': {mp.nodes} nodes, {mp.length:.3f}, {mp.turns} turns": ("improved", kp),
+                f"Fig. 7, line_of_sight='safe': {ms.nodes} nodes, {ms.length:.3f}, {ms.turns} turns":
+                    ("improved-safe", ks)},
                "after key-point selection (mode='paper')")
     fig.suptitle("Fig. 7 loop traced on a 10 x 8 map", fontsize=10)
-    if save:
-        save_figure(fig, "fig07-keypoint-trace")
     return fig
 
 
@@ -339,7 +372,7 @@ def leftover_path() -> list:
     return improved_astar(leftover_map(), (0, 0), (2, 4)).astar_path
 
 
-def leftover_frame(save: bool = False):
+def leftover_frame():
     """The trace of the loop (safe test, complete mode) on :func:`leftover_map` as a DataFrame."""
     import pandas as pd
 
@@ -348,23 +381,24 @@ def leftover_frame(save: bool = False):
                        "P(i)": [str(s.p_i) for s in steps], "P(i+1)": [str(s.p_i1) for s in steps],
                        "P(i+2)": [str(s.p_i2) for s in steps], "action": [s.action for s in steps],
                        "points before": [" ".join(map(str, s.points)) for s in steps]})
-    if save:
-        save_table(df, "sec3-collinear-leftover-trace")
     return df
 
 
-def canonical_comparison(save: bool = False):
-    """Both queries on both orientations of the canonical map, every option: nodes, length, turns.
+@artefact("sec3-keypoints-canonical", kind="table",
+          description="Key points on the canonical map, both queries and orientations, every option")
+def canonical_comparison(orientations=("bottom", "top")):
+    """Both queries on the canonical map in each of ``orientations``, every option: nodes,
+    length, turns.
 
     Rows: orientation, query, ``corner_cutting``, ``line_of_sight``, ``mode`` and the A* and
-    key-point metrics (CSV ``sec3-keypoints-canonical``).
+    key-point metrics.
     """
     import pandas as pd
 
     from ..reported import queries
 
     rows = []
-    for orient in ("bottom", "top"):
+    for orient in orientations:
         g = read_map(maps_dir() / f"canonical_aco_20x20_{orient}.txt")
         for q, (s, t) in queries().items():
             for cc in (False, True):
@@ -376,13 +410,12 @@ def canonical_comparison(save: bool = False):
                                      "astar_length": r.astar_metrics.length, "astar_turns": r.astar_metrics.turns,
                                      "nodes": r.metrics.nodes, "length": r.metrics.length, "turns": r.metrics.turns,
                                      "key_points": " ".join(f"({x},{y})" for x, y in r.key_points)})
-    df = pd.DataFrame(rows)
-    if save:
-        save_table(df, "sec3-keypoints-canonical")
-    return df
+    return pd.DataFrame(rows)
 
 
-def sec3_collinear_leftover(save: bool = True):
+@artefact("sec3-collinear-leftover", kind="figure",
+          description="Collinear key points the Fig. 7 loop leaves, and mode='complete'")
+def sec3_collinear_leftover():
     """Left: the small leftover map; right: the canonical map (bottom, q2) where it happens too."""
     import matplotlib.pyplot as plt
 
@@ -392,7 +425,8 @@ def sec3_collinear_leftover(save: bool = True):
     g, path = leftover_map(), leftover_path()
     kp = select_key_points(g, path, line_of_sight="safe", mode="paper")
     kc = select_key_points(g, path, line_of_sight="safe", mode="complete")
-    _draw_case(axes[0], g, path, {f"mode='paper': {kp}": kp, f"mode='complete': {kc}": kc},
+    _draw_case(axes[0], g, path, {f"mode='paper': {kp}": ("improved-safe", kp),
+                                  f"mode='complete': {kc}": ("improved-safe", kc)},
                "3 x 5 map, line_of_sight='safe'")
     axes[0].legend(fontsize=6.5, loc="upper center", bbox_to_anchor=(0.5, -0.1), framealpha=0.9)
     gc = read_map(maps_dir() / "canonical_aco_20x20_bottom.txt")
@@ -400,13 +434,11 @@ def sec3_collinear_leftover(save: bool = True):
     rp = improved_astar(gc, s, t, line_of_sight="paper", mode="paper")
     rc = improved_astar(gc, s, t, line_of_sight="paper", mode="complete")
     _draw_case(axes[1], gc, rp.astar_path,
-               {f"mode='paper': {rp.metrics.nodes} nodes": rp.key_points,
-                f"mode='complete': {rc.metrics.nodes} nodes": rc.key_points},
+               {f"mode='paper': {rp.metrics.nodes} nodes": ("improved", rp.key_points),
+                f"mode='complete': {rc.metrics.nodes} nodes": ("improved", rc.key_points)},
                "canonical map (first row at the bottom), q2, line_of_sight='paper'")
     fig.suptitle("The Fig. 7 loop never steps back: collinear key points it leaves, removed by mode='complete'",
                  fontsize=10)
-    if save:
-        save_figure(fig, "sec3-collinear-leftover")
     return fig
 
 
@@ -430,7 +462,9 @@ def graze_map() -> GridMap:
 GRAZE_QUERY = ((0, 0), (3, 2))
 
 
-def counterexample_frame(save: bool = False):
+@artefact("sec3-line-of-sight-counterexample-table", kind="table",
+          description="Paper vs safe answers on the counterexample maps")
+def counterexample_frame():
     """Paper vs safe on the counterexample maps: the segment, both answers, the obstacle corners."""
     import pandas as pd
 
@@ -452,19 +486,18 @@ def counterexample_frame(save: bool = False):
                  "safe blockers": str(blocking_cells(g, a, c, "safe")),
                  "obstacle corners on it": str([k for k, _ in obstacle_corners_on_segment(g, a, c)]),
                  "key points (paper)": str(r_p.key_points), "key points (safe)": str(r_s.key_points)})
-    df = pd.DataFrame(rows)
-    if save:
-        save_table(df, "sec3-line-of-sight-counterexample")
-    return df
+    return pd.DataFrame(rows)
 
 
 def _mark_corners(ax, grid, keys):
     for a, c in zip(keys, keys[1:]):
         for (X, Y), cells in obstacle_corners_on_segment(grid, a, c):
-            ax.plot(X, Y, "o", markersize=11, markerfacecolor="none", markeredgecolor="tab:orange", mew=2, zorder=6)
+            ax.plot(X, Y, "o", markersize=11, markerfacecolor="none", markeredgecolor="magenta", mew=2, zorder=6)
 
 
-def sec3_line_of_sight_counterexample(save: bool = True):
+@artefact("sec3-line-of-sight-counterexample", kind="figure",
+          description="Maps where the paper's and the safe line of sight disagree")
+def sec3_line_of_sight_counterexample():
     """Three maps where ``line_of_sight="paper"`` lets a segment through that ``"safe"`` refuses."""
     import matplotlib.pyplot as plt
 
@@ -474,14 +507,14 @@ def sec3_line_of_sight_counterexample(save: bool = True):
     g = shared_corner_map()
     kp = select_key_points(g, SHARED_PATH, line_of_sight="paper")
     ks = select_key_points(g, SHARED_PATH, line_of_sight="safe")
-    _draw_case(axes[0], g, SHARED_PATH, {f"paper: {kp}": kp, f"safe: {ks}": ks},
+    _draw_case(axes[0], g, SHARED_PATH, {f"paper: {kp}": ("improved", kp), f"safe: {ks}": ("improved-safe", ks)},
                "(a) two obstacles touching at (2, 2):\nthe paper's test slips between them")
     _mark_corners(axes[0], g, kp)
     g = graze_map()
     r_p = improved_astar(g, *GRAZE_QUERY, line_of_sight="paper")
     r_s = improved_astar(g, *GRAZE_QUERY, line_of_sight="safe")
-    _draw_case(axes[1], g, r_p.astar_path, {f"paper: {r_p.key_points}": r_p.key_points,
-                                            f"safe: {r_s.key_points}": r_s.key_points},
+    _draw_case(axes[1], g, r_p.astar_path, {f"paper: {r_p.key_points}": ("improved", r_p.key_points),
+                                            f"safe: {r_s.key_points}": ("improved-safe", r_s.key_points)},
                "(b) A* path (0,0)->(3,2): the paper's\nshortcut grazes the corner (2, 2)")
     _mark_corners(axes[1], g, r_p.key_points)
     for ax in axes[:2]:
@@ -491,15 +524,14 @@ def sec3_line_of_sight_counterexample(save: bool = True):
     r_p = improved_astar(gc, s, t, line_of_sight="paper")
     r_s = improved_astar(gc, s, t, line_of_sight="safe")
     _draw_case(axes[2], gc, r_p.astar_path,
-               {f"paper: {r_p.metrics.nodes} nodes, {r_p.metrics.length:.3f}": r_p.key_points,
-                f"safe: {r_s.metrics.nodes} nodes, {r_s.metrics.length:.3f}": r_s.key_points},
+               {f"paper: {r_p.metrics.nodes} nodes, {r_p.metrics.length:.3f}": ("improved", r_p.key_points),
+                f"safe: {r_s.metrics.nodes} nodes, {r_s.metrics.length:.3f}": ("improved-safe", r_s.key_points)},
                "(c) canonical map (first row at the bottom), q1,\ncorner_cutting=False")
     _mark_corners(axes[2], gc, r_p.key_points)
-    fig.suptitle("Paper vs safe line of sight (orange rings: obstacle corners the paper's key-point segments touch)",
+    fig.suptitle("Paper vs safe line of sight (magenta rings: obstacle corners the paper's key-point segments touch)",
                  fontsize=10)
-    if save:
-        save_figure(fig, "sec3-line-of-sight-counterexample")
     return fig
+
 
 
 def corner_census(n_queries: int = 2000, seed: int = 0, *, corner_cutting: bool = False) -> dict:
@@ -546,43 +578,3 @@ def corner_census(n_queries: int = 2000, seed: int = 0, *, corner_cutting: bool 
             out["chords grazing one obstacle"] += bool(corners) and not shared
     return out
 
-
-# --------------------------------------------------------------------------------------------
-# registry
-# --------------------------------------------------------------------------------------------
-
-
-def _tables(*pairs):
-    def build():
-        out = []
-        for fn, name, kwargs in pairs:
-            fn(save=True, **kwargs)
-            out.append(results_dir() / f"{name}.csv")
-        return out
-
-    return build
-
-
-ARTEFACTS = [
-    Artefact("fig04-two-sides-test", "figure", "Fig. 4 redrawn: the two-sides test with the computed a, b",
-             figure_builder(fig04_two_sides_test, "fig04-two-sides-test")),
-    Artefact("fig05-segment-intersection", "figure",
-             "Fig. 5 redrawn: segment intersection with c1..c4 (and the misprint of Eqs. 8-9)",
-             figure_builder(fig05_segment_intersection, "fig05-segment-intersection")),
-    Artefact("fig06-obstacle-diagonals", "figure", "Fig. 6 redrawn: an obstacle's diagonals with w1..w4",
-             figure_builder(fig06_obstacle_diagonals, "fig06-obstacle-diagonals")),
-    Artefact("fig07-keypoint-trace", "figure", "Fig. 7 loop on a 10x8 map: A* path and key points (paper, safe)",
-             figure_builder(fig07_keypoint_trace, "fig07-keypoint-trace")),
-    Artefact("fig07-keypoint-trace-tables", "table", "Fig. 7 loop traced step by step (paper and safe tests)",
-             _tables((trace_frame, "fig07-keypoint-trace-paper", {"line_of_sight": "paper"}),
-                     (trace_frame, "fig07-keypoint-trace-safe", {"line_of_sight": "safe"}))),
-    Artefact("sec3-collinear-leftover", "figure", "Collinear key points the Fig. 7 loop leaves, and mode='complete'",
-             figure_builder(sec3_collinear_leftover, "sec3-collinear-leftover")),
-    Artefact("sec3-keypoints-canonical", "table",
-             "Key points on the canonical map, both queries and orientations, every option",
-             _tables((canonical_comparison, "sec3-keypoints-canonical", {}))),
-    Artefact("sec3-line-of-sight-counterexample", "figure", "Maps where the paper's and the safe line of sight disagree",
-             figure_builder(sec3_line_of_sight_counterexample, "sec3-line-of-sight-counterexample")),
-    Artefact("sec3-line-of-sight-counterexample-table", "table", "Paper vs safe answers on the counterexample maps",
-             _tables((counterexample_frame, "sec3-line-of-sight-counterexample", {}))),
-]

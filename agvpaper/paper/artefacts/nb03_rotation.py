@@ -5,10 +5,12 @@ from __future__ import annotations
 
 import math
 
-from ..registry import save_figure, save_table
 from ...grid import cell_centre
+from ...mapio import read_map
+from ...planning.keypoints import improved_astar
+from ...plotting import plot_cells_path, plot_grid, planner_style
 from ..locations import maps_dir
-from ..registry import Artefact, figure_builder
+from ..registry import artefact
 from ...planning.rotation import (
     ALPHA_CONVENTIONS,
     GRID_HEADINGS,
@@ -60,12 +62,16 @@ def fig08_values(points=FIG8_POINTS, alpha_convention: str = "atan2") -> dict:
     }
 
 
-def fig08_rotation_geometry(save: bool = True):
-    """Fig. 8 redrawn from :func:`fig08_values`: AB, its extension BD, BC, alpha1, alpha2, theta."""
+@artefact("fig08-rotation-geometry", kind="figure",
+          description="Fig. 8: vectors AB, BD, BC and the angles alpha1, alpha2, theta")
+def fig08_rotation_geometry(points=FIG8_POINTS):
+    """Fig. 8 redrawn from :func:`fig08_values` of ``points`` (A, B, C, drawn in a 7 x 8 box): AB,
+    its extension BD, BC, alpha1, alpha2, theta."""
     import matplotlib.pyplot as plt
     from matplotlib.patches import Arc
 
-    v = fig08_values()
+    v = fig08_values(points)
+
     A, B, C, D = v["A"], v["B"], v["C"], v["D"]
     fig, ax = plt.subplots(figsize=(5.2, 5.2))
     arrow = dict(arrowstyle="-|>", lw=1.6, mutation_scale=14)
@@ -100,22 +106,21 @@ def fig08_rotation_geometry(save: bool = True):
         fontsize=8.5,
     )
     fig.tight_layout()
-    if save:
-        save_figure(fig, "fig08-rotation-geometry")
     return fig
 
 
-def table1_frame(save: bool = True):
-    """Table 1 regenerated from :data:`agvpaper.planning.rotation.TABLE1` (CSV ``table1-rotation-cases``)."""
-    df = table1_rows()
-    if save:
-        save_table(df, "table1-rotation-cases")
-    return df
+@artefact("table1-rotation-cases", kind="table", description="Table 1 regenerated from the code")
+def table1_frame():
+    """Table 1 regenerated from :data:`agvpaper.planning.rotation.TABLE1`."""
+    return table1_rows()
 
 
-def table1_vs_geometry(save: bool = True, n_random: int = N_RANDOM, seed: int = 0):
-    """:func:`agvpaper.planning.rotation.table1_disagreements` for every alpha convention and y direction
-    (CSV ``table1-vs-geometry``)."""
+@artefact("table1-vs-geometry", kind="table",
+          description="Table 1 against the cross product, per case, alpha convention and y direction")
+def table1_vs_geometry(n_random: int = N_RANDOM, seed: int = 0):
+    """:func:`agvpaper.planning.rotation.table1_disagreements` for every alpha convention and y
+    direction. A turn counts as wrong when Table 1 gives the opposite of the cross product's
+    direction or no direction at all (``beta == 0``, case 0); U-turns are not counted."""
     import pandas as pd
 
     parts = []
@@ -125,15 +130,15 @@ def table1_vs_geometry(save: bool = True, n_random: int = N_RANDOM, seed: int = 
             d.insert(0, "y", "up" if y_up else "down")
             d.insert(0, "alpha", conv)
             parts.append(d)
-    df = pd.concat(parts, ignore_index=True)
-    if save:
-        save_table(df, "table1-vs-geometry")
-    return df
+    return pd.concat(parts, ignore_index=True)
 
 
-def table1_grid_figure(save: bool = True):
-    """For each alpha convention and y direction: the 8 x 8 grid-move turns, coloured by whether
-    Table 1 agrees with the cross product."""
+@artefact("table1-vs-geometry-grid", kind="figure",
+          description="Table 1 against the cross product on the 8x8 grid-move turns")
+def table1_grid_figure():
+    """For each alpha convention and y direction: the 48 grid-move turns (8 x 8 heading pairs
+    minus 8 straight moves and 8 U-turns), coloured by whether Table 1 agrees with the cross
+    product; a turn with no row (``beta == 0``) counts as wrong, as in :func:`table1_vs_geometry`."""
     import matplotlib.pyplot as plt
     import numpy as np
     from matplotlib.colors import ListedColormap
@@ -141,7 +146,7 @@ def table1_grid_figure(save: bool = True):
     names = [n for n, _ in GRID_HEADINGS]
     # 0 straight (no turn), 1 right, 2 wrong, 3 U-turn, 4 no row (beta = 0)
     cmap = ListedColormap(["white", "tab:green", "tab:red", "0.75", "gold"])
-    fig, axes = plt.subplots(2, 3, figsize=(10.5, 7.4))
+    fig, axes = plt.subplots(2, 3, figsize=(10.5, 7.8), layout="constrained")
     for j, conv in enumerate(ALPHA_CONVENTIONS):
         for i, y_up in enumerate((True, False)):
             df = table1_check(conv, y_up=y_up)
@@ -159,33 +164,32 @@ def table1_grid_figure(save: bool = True):
             ax.set_yticks(range(8), names, fontsize=7)
             ax.set_xlabel("heading out (BC)", fontsize=7)
             ax.set_ylabel("heading in (AB)", fontsize=7)
-            wrong = int((m == 2).sum())
-            ax.set_title(f"α: {conv}, y {'up' if y_up else 'down'}: {wrong} of 48 wrong", fontsize=8.5)
-    fig.suptitle("Table 1 vs the cross product on the 56 grid-move turns (number = Table 1 case)\n"
-                 "green: agrees, red: disagrees, grey: U-turn (no true direction), gold: β = 0 (no row)", fontsize=9)
-    fig.tight_layout()
-    if save:
-        save_figure(fig, "table1-vs-geometry-grid")
+            turns = int(((m == 1) | (m == 2) | (m == 4)).sum())
+            wrong = int(((m == 2) | (m == 4)).sum())
+            ax.set_title(f"α: {conv}, y {'up' if y_up else 'down'}: {wrong} of {turns} wrong", fontsize=8.5)
+    fig.suptitle("Table 1 vs the cross product on the 48 grid-move turns (number = Table 1 case)\n"
+                 "green: right, red: opposite direction, gold: β = 0, no row (counted wrong), "
+                 "grey: U-turn (no true direction, not counted)", fontsize=9)
     return fig
 
 
-def example_key_points():
-    """The improved A* key points on the canonical 20x20 map for query q1 (library defaults)."""
-    from ...planning.keypoints import improved_astar
-    from ...mapio import read_map
+def example_key_points(map_name: str = EXAMPLE_MAP, query: str = EXAMPLE_QUERY):
+    """The improved A* (library defaults) on ``data/maps/<map_name>`` for the paper's query
+    ``query``; returns ``(grid, result)``."""
     from ..reported import queries
 
-    grid = read_map(maps_dir() / EXAMPLE_MAP)
-    start, goal = queries()[EXAMPLE_QUERY]
+    grid = read_map(maps_dir() / map_name)
+    start, goal = queries()[query]
     return grid, improved_astar(grid, start, goal)
 
 
-def turns_frame(save: bool = True):
-    """Turn instructions at every key point of :func:`example_key_points`, by both methods
-    (CSV ``turn-instructions-example``)."""
+@artefact("turn-instructions-example", kind="table",
+          description="Turn instructions on a key-point path (both methods)")
+def turns_frame(map_name: str = EXAMPLE_MAP, query: str = EXAMPLE_QUERY):
+    """Turn instructions at every key point of :func:`example_key_points`, by both methods."""
     import pandas as pd
 
-    _, res = example_key_points()
+    _, res = example_key_points(map_name, query)
     pts = [cell_centre(c) for c in res.key_points]
     geo = turn_instructions(pts)
     tab = turn_instructions(pts, method="paper-table")
@@ -197,26 +201,26 @@ def turns_frame(save: bool = True):
             "theta": round(g.angle_deg, 3), "beta": round(t.beta_deg, 3), "case": t.case,
             "geometry": g.direction, "Table 1": t.direction, "agree": g.direction == t.direction,
         })
-    df = pd.DataFrame(rows)
-    if save:
-        save_table(df, "turn-instructions-example")
-    return df
+    return pd.DataFrame(rows)
 
 
-def fig09_turn_instructions(save: bool = True):
+@artefact("fig09-turn-instructions", kind="figure",
+          description="Rotation angle and direction at the key points of a path")
+def fig09_turn_instructions(map_name: str = EXAMPLE_MAP, query: str = EXAMPLE_QUERY):
     """The key-point path with the rotation at each inflection point (what Fig. 9 computes)."""
     import matplotlib.pyplot as plt
 
-    from ...plotting import plot_cells_path, plot_grid
-
-    grid, res = example_key_points()
+    grid, res = example_key_points(map_name, query)
     pts = [cell_centre(c) for c in res.key_points]
     geo = turn_instructions(pts)
     tab = {t.index: t for t in turn_instructions(pts, method="paper-table")}
     fig, ax = plt.subplots(figsize=(6.2, 6.2))
     plot_grid(ax, grid)
-    plot_cells_path(ax, res.astar_path, color="0.55", marker=None, linewidth=1.0, label="A* path")
-    plot_cells_path(ax, res.key_points, color="tab:red", label="key-point path")
+    a_style, k_style = planner_style("astar"), planner_style("improved-safe")
+    plot_cells_path(ax, res.astar_path, color=a_style["color"], marker=a_style["marker"], markersize=2.5,
+                    linewidth=1.0, label="A* path")
+    plot_cells_path(ax, res.key_points, color=k_style["color"], marker=k_style["marker"],
+                    label="improved A* (safe test): key points")
     for g in geo:
         t = tab[g.index]
         sym = "↺" if g.direction == "counterclockwise" else "↻"
@@ -228,40 +232,11 @@ def fig09_turn_instructions(save: bool = True):
         ox, oy = 8 * ox / norm, 8 * oy / norm
         ax.annotate(f"{sym} {g.angle_deg:.1f}°{bad}", g.point, xytext=(ox, oy), textcoords="offset points",
                     ha="left" if ox >= 0 else "right", va="bottom" if oy >= 0 else "top",
-                    fontsize=7, color="tab:purple" if bad else "tab:blue",
+                    fontsize=7, color="magenta" if bad else "black",
                     bbox=dict(boxstyle="round,pad=0.15", fc="white", ec="none", alpha=0.85))
     ax.legend(loc="lower right", fontsize=7)
-    ax.set_title(f"Rotation at the key points ({EXAMPLE_QUERY}, canonical 20x20 map): "
-                 "↺ counterclockwise, ↻ clockwise\n(purple: Table 1, α = atan2, gives the other direction)", fontsize=8)
+    ax.set_title(f"Rotation at the key points ({query}, {grid.name or map_name}): "
+                 "↺ counterclockwise, ↻ clockwise\n(magenta: Table 1, α = atan2, gives the other direction)", fontsize=8)
     fig.tight_layout()
-    if save:
-        save_figure(fig, "fig09-turn-instructions")
     return fig
 
-
-
-
-def _table(fn, name):
-    def build():
-        from ..locations import results_dir
-
-        fn(save=True)
-        return results_dir() / f"{name}.csv"
-
-    return build
-
-
-ARTEFACTS = [
-    Artefact("fig08-rotation-geometry", "figure", "Fig. 8: vectors AB, BD, BC and the angles alpha1, alpha2, theta",
-             figure_builder(fig08_rotation_geometry, "fig08-rotation-geometry")),
-    Artefact("table1-rotation-cases", "table", "Table 1 regenerated from the code",
-             _table(table1_frame, "table1-rotation-cases")),
-    Artefact("table1-vs-geometry", "table", "Table 1 against the cross product, per case, alpha convention and y direction",
-             _table(table1_vs_geometry, "table1-vs-geometry")),
-    Artefact("table1-vs-geometry-grid", "figure", "Table 1 against the cross product on the 8x8 grid-move turns",
-             figure_builder(table1_grid_figure, "table1-vs-geometry-grid")),
-    Artefact("turn-instructions-example", "table", "Turn instructions on a key-point path (both methods)",
-             _table(turns_frame, "turn-instructions-example")),
-    Artefact("fig09-turn-instructions", "figure", "Rotation angle and direction at the key points of a path",
-             figure_builder(fig09_turn_instructions, "fig09-turn-instructions")),
-]

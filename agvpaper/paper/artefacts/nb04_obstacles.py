@@ -4,13 +4,13 @@ from __future__ import annotations
 
 import numpy as np
 
-from ...planning.astar import astar
-from ..registry import save_figure, save_table
 from ...grid import GridMap, cell_centre
+from ...planning.astar import astar
+from ...planning.keypoints import improved_astar
 from ...planning.metrics import path_metrics
 from ...planning.obstacles import obstacle_rectangles, path_clearance, standardize_obstacles
-from ..locations import results_dir
-from ..registry import Artefact, figure_builder
+from ...plotting import plot_cells_path, plot_grid, planner_style
+from ..registry import artefact
 
 __all__ = [
     "IRREGULAR_SEED",
@@ -53,11 +53,12 @@ def irregular_map(seed: int = IRREGULAR_SEED) -> GridMap:
     return GridMap(b, name=f"irregular (seed {seed})")
 
 
-def variants(seed: int = IRREGULAR_SEED) -> list[tuple[str, GridMap]]:
-    """``(label, map)`` for the original map and its standardizations with :data:`MARGINS`."""
+def variants(seed: int = IRREGULAR_SEED, margins=MARGINS) -> list[tuple[str, GridMap]]:
+    """``(label, map)`` for the original map and its standardizations with ``margins``
+    (``None`` = the original map)."""
     g = irregular_map(seed)
     out = []
-    for m in MARGINS:
+    for m in margins:
         if m is None:
             out.append(("original", g))
         else:
@@ -65,24 +66,24 @@ def variants(seed: int = IRREGULAR_SEED) -> list[tuple[str, GridMap]]:
     return out
 
 
-def _plans(grid: GridMap):
-    from ...planning.keypoints import improved_astar
-
-    a = astar(grid, START, GOAL)
-    safe = improved_astar(grid, START, GOAL, line_of_sight="safe")
-    paper = improved_astar(grid, START, GOAL, line_of_sight="paper")
+def _plans(grid: GridMap, start=START, goal=GOAL):
+    a = astar(grid, start, goal)
+    safe = improved_astar(grid, start, goal, line_of_sight="safe")
+    paper = improved_astar(grid, start, goal, line_of_sight="paper")
     return a, safe, paper
 
 
-def paths_frame(save: bool = True, seed: int = IRREGULAR_SEED):
+@artefact("fig10-standardization-paths", kind="table",
+          description="Length, turns and clearance of A* / improved A* paths before and after standardization")
+def paths_frame(seed: int = IRREGULAR_SEED, margins=MARGINS, start=START, goal=GOAL):
     """Nodes, length, turns and clearance to the *original* obstacles of the A* and improved A*
-    paths planned on each map variant (CSV ``fig10-standardization-paths``)."""
+    paths planned from ``start`` to ``goal`` on each map variant of :func:`variants`."""
     import pandas as pd
 
     original = irregular_map(seed)
     rows = []
-    for label, grid in variants(seed):
-        a, safe, paper = _plans(grid)
+    for label, grid in variants(seed, margins):
+        a, safe, paper = _plans(grid, start, goal)
         for algo, pts in (("A*", a.path), ("improved A* (safe line of sight)", safe.key_points),
                           ("improved A* (paper line of sight)", paper.key_points)):
             m = path_metrics(pts)
@@ -96,22 +97,26 @@ def paths_frame(save: bool = True, seed: int = IRREGULAR_SEED):
                 "turns": m.turns,
                 "clearance to original obstacles": round(path_clearance(original, [cell_centre(c) for c in pts]), 6),
             })
-    df = pd.DataFrame(rows)
-    if save:
-        save_table(df, "fig10-standardization-paths")
-    return df
+    return pd.DataFrame(rows)
 
 
-def fig10_obstacle_standardization(save: bool = True, seed: int = IRREGULAR_SEED):
-    """Fig. 10 on the made-up map: original irregular obstacles, their bounding rectangles, and
-    the rectangles grown by one cell, with the A* and improved A* paths planned on each."""
+def _cells_path(ax, planner, cells, **kwargs):
+    style = planner_style(planner)
+    kwargs.setdefault("marker", style["marker"])
+    return plot_cells_path(ax, cells, color=style["color"], **kwargs)
+
+
+@artefact("fig10-obstacle-standardization", kind="figure",
+          description="Fig. 10: irregular obstacles -> rectangles (+ margin) and the paths planned on each")
+def fig10_obstacle_standardization(seed: int = IRREGULAR_SEED, margins=MARGINS, start=START, goal=GOAL):
+    """Fig. 10 illustrated on the made-up map: original irregular obstacles, their bounding
+    rectangles, and the rectangles grown by a margin, with the A* and improved A* paths
+    (safe line of sight) planned on each."""
     import matplotlib.pyplot as plt
     from matplotlib.colors import ListedColormap
 
-    from ...plotting import plot_cells_path, plot_grid
-
     original = irregular_map(seed)
-    vs = variants(seed)
+    vs = variants(seed, margins)
     fig, axes = plt.subplots(1, len(vs), figsize=(4.6 * len(vs), 5.0))
     for ax, (label, grid) in zip(axes, vs):
         plot_grid(ax, grid, obstacle_color="0.62")
@@ -120,33 +125,17 @@ def fig10_obstacle_standardization(save: bool = True, seed: int = IRREGULAR_SEED
                   interpolation="nearest")
         if label != "original":
             for x, y, w, h in obstacle_rectangles(grid):
-                ax.add_patch(plt.Rectangle((x, y), w, h, fill=False, ec="tab:orange", lw=1.2))
-        a, safe, _ = _plans(grid)
-        plot_cells_path(ax, a.path, color="tab:blue", marker=None, linewidth=1.2,
-                        label=f"A*: {a.length:.2f}, {path_metrics(a.path).turns} turns")
-        plot_cells_path(ax, safe.key_points, color="tab:red",
-                        label=f"improved A*: {safe.metrics.length:.2f}, {safe.metrics.turns} turns")
+                ax.add_patch(plt.Rectangle((x, y), w, h, fill=False, ec="goldenrod", lw=1.2))
+        a, safe, _ = _plans(grid, start, goal)
+        _cells_path(ax, "astar", a.path, markersize=2.5, linewidth=1.2,
+                    label=f"A*: {a.length:.2f}, {path_metrics(a.path).turns} turns")
+        _cells_path(ax, "improved-safe", safe.key_points,
+                    label=f"improved A* (safe test): {safe.metrics.length:.2f}, {safe.metrics.turns} turns")
         c = path_clearance(original, [cell_centre(k) for k in safe.key_points])
         ax.set_title(f"{label}\n(improved path clearance to the original obstacles {c:.2f})", fontsize=8.5)
         ax.legend(loc="upper left", fontsize=7, framealpha=0.9)
-    fig.suptitle("Fig. 10: standardizing irregular obstacles (black: original cells, grey: added, "
-                 "orange: rectangles)", fontsize=9.5)
+    fig.suptitle("Fig. 10 illustrated on a made-up map: standardizing irregular obstacles (black: original cells, "
+                 "grey: added, gold: rectangles)", fontsize=9.5)
     fig.tight_layout()
-    if save:
-        save_figure(fig, "fig10-obstacle-standardization")
     return fig
 
-
-def _build_table():
-    paths_frame(save=True)
-    return results_dir() / "fig10-standardization-paths.csv"
-
-
-ARTEFACTS = [
-    Artefact("fig10-obstacle-standardization", "figure",
-             "Fig. 10: irregular obstacles -> rectangles (+ margin) and the paths planned on each",
-             figure_builder(fig10_obstacle_standardization, "fig10-obstacle-standardization")),
-    Artefact("fig10-standardization-paths", "table",
-             "Length, turns and clearance of A* / improved A* paths before and after standardization",
-             _build_table),
-]
