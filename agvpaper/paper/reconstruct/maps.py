@@ -122,7 +122,7 @@ def reconstruct_paper_maps(plans: Sequence[ReconstructionPlan] = PLANS, *, write
         results.append((p, r, secs))
         if write:
             comments = [
-                f"Reconstruction of the paper's unpublished 20x20 map (Figs. 11-12) for {', '.join(p.queries)},",
+                f"Reconstruction of the paper's 20x20 map (Figs. 11-12; not available to us as data) for {', '.join(p.queries)},",
                 f"found by {p.describe()}",
                 (f"with no seed (deterministic): final objective {r.objective:.3f}" if p.method == "staircase"
                  else f"with seed={p.seed}, restarts={p.restarts}, steps={p.steps}: final objective {r.objective:.3f}"),
