@@ -100,7 +100,7 @@ class Artefact:
     def build(self) -> list[Path]:
         """Call the generator and save what it returns; return the paths written (or checked)."""
         out = self.generator()
-        if self.kind == "figure" and not isinstance(out, (str, Path, list)):
+        if self.kind == "figure":
             import matplotlib.pyplot as plt
             from matplotlib.figure import Figure
 
@@ -110,14 +110,12 @@ class Artefact:
                 return [save_figure(out, self.name)]
             finally:
                 plt.close(out)
-        if self.kind == "table" and not isinstance(out, (str, Path, list)):
+        if self.kind == "table":
             import pandas as pd
 
             if not isinstance(out, pd.DataFrame):
                 raise ArtefactError(f"table artefact {self.name!r} returned {type(out).__name__}, not a DataFrame")
             return [save_table(out, self.name, float_format=self.float_format)]
-        if isinstance(out, (str, Path)):  # TRANSITIONAL: legacy builders return what they wrote
-            return [Path(out)]
         return [Path(p) for p in out]
 
 
@@ -162,7 +160,6 @@ def all_artefacts() -> list[Artefact]:
                  if callable(v) and isinstance(getattr(v, "artefact", None), Artefact)
                  and getattr(v, "__module__", None) == mod.__name__]
         found.sort(key=lambda a: a.generator.__code__.co_firstlineno)
-        found += [_LegacyArtefact(*a[:4], rerun=a.rerun) if False else a for a in getattr(mod, "ARTEFACTS", [])]  # TRANSITIONAL
         for art in found:
             if art.name in seen:
                 raise ArtefactError(f"artefact name {art.name!r} is registered twice ({seen[art.name]}, {mod.__name__})")
@@ -204,16 +201,3 @@ def save_table(df, name: str, directory: str | Path | None = None, *, float_form
     write_text_atomic(path, df.to_csv(index=False, float_format=float_format, lineterminator="\n"))
     return path
 
-
-# TRANSITIONAL: old-style ``ARTEFACTS`` lists, until every artefact module uses @artefact.
-_LegacyArtefact = Artefact
-
-
-def figure_builder(fn, name):  # TRANSITIONAL
-    def build():
-        import matplotlib.pyplot as plt
-
-        plt.close(fn(save=True))
-        return [figures_dir() / f"{name}.png"]
-
-    return build

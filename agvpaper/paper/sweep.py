@@ -4,9 +4,9 @@ The paper models run time by operation counts (:mod:`agvpaper.paper.complexity`)
 measures instead: it runs the planners on seeded random square maps of growing size and several
 obstacle densities, and times the paper's two queries on the 20x20 maps, recording what the
 searches did (expanded nodes, heap pushes) and how long they took (median wall time over
-repeats). The results are cached as CSV in ``data/results/`` (``complexity-sweep.csv``,
-``table4-timings.csv``); the notebook and ``python -m agvpaper reproduce`` read the cache, and
-``reproduce --rerun`` recomputes it.
+repeats). Notebook 07's generators (:mod:`agvpaper.paper.artefacts.nb07_complexity`) cache
+the results as CSV in ``data/results/`` (``complexity-sweep.csv``, ``table4-timings.csv``);
+``python -m agvpaper reproduce --rerun`` recomputes them.
 
 Random maps
 -----------
@@ -34,8 +34,7 @@ from ..mapio import read_map
 from ..planning.aco import aco
 from ..planning.astar import astar
 from ..planning.keypoints import improved_astar
-from .locations import maps_dir, results_dir
-from .registry import save_table
+from .locations import maps_dir
 from .reported import queries
 from .variants import VARIANTS
 
@@ -49,12 +48,8 @@ __all__ = [
     "sweep_improved",
     "sweep_aco",
     "run_sweep",
-    "rerun_sweep",
-    "load_sweep",
     "table4_maps",
     "time_paper_queries",
-    "rerun_table4_timings",
-    "load_table4_timings",
     "SWEEP_COLUMNS",
     "TABLE4_COLUMNS",
 ]
@@ -304,41 +299,44 @@ def sweep_aco(
     return rows
 
 
-def run_sweep(*, algorithms: Sequence[str] = ("astar", "dijkstra", "improved", "aco"), progress: bool = False, **aco_kwargs):
-    """The whole default sweep as a DataFrame with :data:`SWEEP_COLUMNS` (minutes; see module doc)."""
+def run_sweep(*, sizes: dict[str, Sequence[int]] | None = None, densities: Sequence[float] = SWEEP_DENSITIES,
+              seeds: Sequence[int] = (0,), algorithms: Sequence[str] = ("astar", "dijkstra", "improved", "aco"),
+              progress: bool = False, **aco_kwargs):
+    """The sweep as a DataFrame with :data:`SWEEP_COLUMNS` (minutes with the defaults).
+
+    Parameters
+    ----------
+    sizes : dict, optional
+        Map side lengths per algorithm (``"astar"``, ``"dijkstra"``, ``"improved"``, ``"aco"``),
+        overriding :data:`SWEEP_SIZES` key by key.
+    densities, seeds : sequences
+        Obstacle densities and map seeds (:func:`random_square_map`).
+    algorithms : sequence of str
+        Which rows to run ("dijkstra" is A* with ``heuristic="zero"``).
+    progress : bool
+        Print one line per algorithm with its run time.
+    **aco_kwargs
+        Passed to :func:`sweep_aco`.
+    """
     import pandas as pd
 
+    sizes = dict(SWEEP_SIZES, **(sizes or {}))
     rows: list[dict] = []
     for alg in algorithms:
         t0 = time.perf_counter()
         if alg == "astar":
-            rows += sweep_astar()
+            rows += sweep_astar(sizes["astar"], densities, seeds)
         elif alg == "dijkstra":
-            rows += sweep_astar(SWEEP_SIZES["dijkstra"], heuristic="zero")
+            rows += sweep_astar(sizes["dijkstra"], densities, seeds, heuristic="zero")
         elif alg == "improved":
-            rows += sweep_improved()
+            rows += sweep_improved(sizes["improved"], densities, seeds)
         elif alg == "aco":
-            rows += sweep_aco(**aco_kwargs)
+            rows += sweep_aco(sizes["aco"], densities, seeds, **aco_kwargs)
         else:
-            raise InvalidQueryError(f"unknown algorithm {alg!r}")
+            raise InvalidQueryError(f"unknown algorithm {alg!r}; choose from astar, dijkstra, improved, aco")
         if progress:
             print(f"  sweep {alg}: {time.perf_counter() - t0:.1f} s", flush=True)
     return pd.DataFrame(rows, columns=SWEEP_COLUMNS)
-
-
-def rerun_sweep():
-    """Recompute ``data/results/complexity-sweep.csv`` (a few minutes on two cores)."""
-    return save_table(run_sweep(progress=True), "complexity-sweep", float_format="%.6g")
-
-
-def load_sweep():
-    """The cached sweep, ``data/results/complexity-sweep.csv``, as a DataFrame."""
-    import pandas as pd
-
-    path = results_dir() / "complexity-sweep.csv"
-    if not path.exists():
-        raise FileNotFoundError(f"{path} is missing; run 'python -m agvpaper reproduce --rerun --only fig13-complexity-measured'")
-    return pd.read_csv(path)
 
 
 # --- Table 4: the paper's two queries on the 20x20 maps ------------------------------------
@@ -416,18 +414,3 @@ def time_paper_queries(
                              turns=float(np.median(turns)) if turns else math.nan, repeats=aco_repeats, ants=ants,
                              iterations=iterations, wall_ms=1e3 * statistics.median(walls)))
     return pd.DataFrame(rows, columns=TABLE4_COLUMNS)
-
-
-def rerun_table4_timings():
-    """Recompute ``data/results/table4-timings.csv``."""
-    return save_table(time_paper_queries(), "table4-timings", float_format="%.6g")
-
-
-def load_table4_timings():
-    """The cached Table 4 timings, ``data/results/table4-timings.csv``."""
-    import pandas as pd
-
-    path = results_dir() / "table4-timings.csv"
-    if not path.exists():
-        raise FileNotFoundError(f"{path} is missing; run 'python -m agvpaper reproduce --rerun --only table4_comparison'")
-    return pd.read_csv(path)

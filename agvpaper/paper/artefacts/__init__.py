@@ -1,5 +1,6 @@
 """Artefact generators, one module per notebook (``nb01_...``, ``nb02_...``).
 
-Each module defines ``ARTEFACTS: list[agvpaper.paper.registry.Artefact]``; the notebook of the same
-number calls the same functions.
+Each generator is decorated with :func:`agvpaper.paper.registry.artefact` and returns its figure
+or table; the notebook of the same number calls the same functions, and ``python -m agvpaper
+reproduce`` saves what they return.
 """

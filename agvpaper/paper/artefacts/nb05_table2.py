@@ -3,8 +3,9 @@ and on the reconstructed paper maps (:mod:`agvpaper.paper.reconstruct`)."""
 
 from __future__ import annotations
 
-from ..registry import save_figure, save_table
+from ...errors import InvalidQueryError
 from ...mapio import read_map
+from ...plotting import planner_style
 from ..locations import maps_dir, results_dir
 from ..reconstruct import (
     ALGORITHMS,
@@ -12,7 +13,6 @@ from ..reconstruct import (
     OBJECTIVE_TABLE,
     PLANS,
     TARGET_TABLES,
-    VARIANTS,
     evaluate,
     load_reconstructed_maps,
     map_for_query,
@@ -21,7 +21,8 @@ from ..reconstruct import (
     reconstruct_paper_maps,
     reconstructed_map_path,
 )
-from ..registry import Artefact, figure_builder
+from ..registry import artefact, save_table
+from ..variants import VARIANTS
 
 __all__ = [
     "CANONICAL_MAP",
@@ -35,44 +36,65 @@ __all__ = [
     "segments_frame",
     "canonical_range_frame",
     "safe_test_frame",
+    "rerun_maps",
+    "load_segments",
+    "status",
+    "conclusion_range",
+    "conclusion_vs_astar_frame",
+    "child_orders_frame",
+    "load_child_orders",
 ]
 
 #: The canonical map, in the orientation that gives the paper's A* row of q2 (first row at the
 #: bottom; see ``data/maps/README.md``).
 CANONICAL_MAP = "canonical_aco_20x20_bottom"
 QUERIES = ("q1", "q2")
+RECONSTRUCTED = "reconstructed"
 
 
-def environments() -> list[tuple[str, dict]]:
-    """``[(environment, {query: (map stem, GridMap)})]``: the canonical map for both queries,
-    and the reconstructed map that serves each query."""
-    canon = read_map(maps_dir() / f"{CANONICAL_MAP}.txt", name=CANONICAL_MAP)
+def status(environment: str) -> str:
+    """``"fitted (by construction)"`` for the reconstructed maps (searched until they gave the
+    paper's numbers, so their rows agree by construction and are no evidence of agreement),
+    ``"compared"`` otherwise."""
+    return "fitted (by construction)" if environment == RECONSTRUCTED else "compared"
+
+
+def environments(canonical_map: str = CANONICAL_MAP, queries=QUERIES) -> list[tuple[str, dict]]:
+    """``[(environment, {query: (map stem, GridMap)})]``: the canonical map (``canonical_map``,
+    a stem in ``data/maps/``) for every query, and the reconstructed map that serves each query."""
+    canon = read_map(maps_dir() / f"{canonical_map}.txt", name=canonical_map)
     recon = load_reconstructed_maps()
+    label = "canonical (first row at the bottom)" if canonical_map == CANONICAL_MAP else f"canonical ({canonical_map})"
     return [
-        ("canonical (first row at the bottom)", {q: (CANONICAL_MAP, canon) for q in QUERIES}),
-        ("reconstructed", {q: (map_for_query(q), recon[map_for_query(q)]) for q in QUERIES}),
+        (label, {q: (canonical_map, canon) for q in queries}),
+        (RECONSTRUCTED, {q: (map_for_query(q), recon[map_for_query(q)]) for q in queries}),
     ]
 
 
-def plans():
-    """``{(environment, query): (map stem, GridMap, ImprovedResult)}`` with :data:`VARIANTS`."""
+def plans(canonical_map: str = CANONICAL_MAP, queries=QUERIES, variants=None):
+    """``{(environment, query): (map stem, GridMap, ImprovedResult)}`` with ``variants``
+    (default :data:`agvpaper.paper.variants.VARIANTS`)."""
     out = {}
-    for env, maps in environments():
+    for env, maps in environments(canonical_map, queries):
         for q, (stem, g) in maps.items():
-            ev = evaluate(g, (q,))
+            ev = evaluate(g, (q,), variants)
             out[(env, q)] = (stem, g, ev[q]["result"])
     return out
 
 
-def table2_frame(save: bool = True):
+@artefact("table2-astar-vs-improved", kind="table", float_format="%.3f",
+          description="Table 2 side by side (paper, ours, difference); reconstructed rows fitted (by construction)")
+def table2_frame(canonical_map: str = CANONICAL_MAP, queries=QUERIES, variants=None):
     """Table 2 (with Table 3's q1 rows) side by side: for every environment, query, algorithm
-    and metric the paper's number, ours and ours - paper (CSV ``table2-astar-vs-improved``)."""
+    and metric the paper's number, ours and ours - paper, and the rows' :func:`status` (the
+    reconstructed rows are ``fitted (by construction)``). Arguments as :func:`plans`."""
     import pandas as pd
 
-    targets = paper_targets(QUERIES)
+    variants = VARIANTS if variants is None else variants
+    targets = paper_targets(queries)
     cells = query_cells()
     rows = []
-    for (env, q), (stem, _g, res) in plans().items():
+    for (env, q), (stem, _g, res) in plans(canonical_map, queries, variants).items():
         s, t = cells[q]
         for a in ALGORITHMS:
             m_ours = res.astar_metrics if a == "astar" else res.metrics
@@ -83,21 +105,20 @@ def table2_frame(save: bool = True):
                                  start=f"({s[0] + 0.5}, {s[1] + 0.5})", goal=f"({t[0] + 0.5}, {t[1] + 0.5})",
                                  algorithm=a, metric=m, paper=paper, paper_table=TARGET_TABLES[q],
                                  ours=float(ours), difference=float(ours) - paper,
-                                 variant=VARIANTS[q].describe()))
-    df = pd.DataFrame(rows)
-    if save:
-        save_table(df, "table2-astar-vs-improved", float_format="%.3f")
-    return df
+                                 variant=variants[q].describe(), status=status(env)))
+    return pd.DataFrame(rows)
 
 
-def claims_frame(save: bool = True):
+@artefact("table2-claims", kind="table", float_format="%.3f",
+          description="Sec. 4.2 text: length and turn reductions of the improved A* recomputed")
+def claims_frame(canonical_map: str = CANONICAL_MAP, queries=QUERIES, variants=None):
     """The Sec. 4.2 text's claims (length and turn reductions, absolute and in %) recomputed
-    from our numbers on each environment, beside the paper's (CSV ``table2-claims``)."""
+    from our numbers on each environment, beside the paper's. Arguments as :func:`plans`."""
     import pandas as pd
 
     from ..reported import reported_value
 
-    t2 = table2_frame(save=False)
+    t2 = table2_frame(canonical_map, queries, variants)
     rows = []
     for (env, q), grp in t2.groupby(["environment", "query"], sort=False):
         val = {(r.algorithm, r.metric): r.ours for r in grp.itertuples()}
@@ -109,53 +130,53 @@ def claims_frame(save: bool = True):
                              paper=reported_value("text42", q, "improved_vs_astar", f"{what}_reduction"),
                              ours=red,
                              paper_pct=reported_value("text42", q, "improved_vs_astar", f"{what}_reduction_pct"),
-                             ours_pct=pct))
-    df = pd.DataFrame(rows)
-    if save:
-        save_table(df, "table2-claims", float_format="%.3f")
-    return df
+                             ours_pct=pct, status=status(env)))
+    return pd.DataFrame(rows)
 
 
-def fig11_astar_vs_improved(save: bool = True):
+@artefact("fig11-astar-vs-improved", kind="figure",
+          description="Fig. 11: A* vs improved A* paths, both queries, canonical and reconstructed maps")
+def fig11_astar_vs_improved(canonical_map: str = CANONICAL_MAP, queries=QUERIES, variants=None):
     """Fig. 11 redrawn: A* path and key-point path for both queries (columns) on the canonical
-    and the reconstructed maps (rows), in the paper's axes (x right, y up, 0..20)."""
+    and the reconstructed maps (rows), in the paper's axes (x right, y up, 0..20), in the
+    planners' colours (:data:`agvpaper.plotting.PLANNER_STYLES`). Arguments as :func:`plans`."""
     import matplotlib.pyplot as plt
 
     from ...plotting import plot_cells_path, plot_grid
 
-    pl = plans()
-    envs = [e for e, _ in environments()]
-    fig, axes = plt.subplots(len(envs), len(QUERIES), figsize=(9.6, 10.2), squeeze=False)
+    pl = plans(canonical_map, queries, variants)
+    envs = list(dict.fromkeys(e for e, _ in pl))
+    fig, axes = plt.subplots(len(envs), len(queries), figsize=(4.8 * len(queries), 10.2), squeeze=False)
     for r, env in enumerate(envs):
-        for c, q in enumerate(QUERIES):
+        for c, q in enumerate(queries):
             ax = axes[r, c]
             stem, g, res = pl[(env, q)]
             plot_grid(ax, g)
             am, km = res.astar_metrics, res.metrics
-            plot_cells_path(ax, res.astar_path, color="tab:blue", marker=".", linewidth=1.2,
+            sa, si = planner_style("astar"), planner_style("improved")
+            plot_cells_path(ax, res.astar_path, color=sa["color"], marker=".", linewidth=1.2,
                             label=f"A*: {am.nodes} nodes, {am.length:.3f}, {am.turns} turns")
-            plot_cells_path(ax, res.key_points, color="tab:red", marker="o", linewidth=1.8,
-                            label=f"improved: {km.nodes} nodes, {km.length:.3f}, {km.turns} turns")
+            plot_cells_path(ax, res.key_points, color=si["color"], marker=si["marker"], markersize=4.5, linewidth=1.8,
+                            label=f"improved A*: {km.nodes} nodes, {km.length:.3f}, {km.turns} turns")
             s, t = res.astar_path[0], res.astar_path[-1]
+            fitted = " [fitted (by construction)]" if status(env).startswith("fitted") else ""
             ax.set_title(f"{env}: {q} ({s[0] + 0.5}, {s[1] + 0.5}) -> ({t[0] + 0.5}, {t[1] + 0.5})\n"
-                         f"map {stem}", fontsize=8.5)
+                         f"map {stem}{fitted}", fontsize=8.5)
             ax.legend(loc="upper right" if q == "q2" else "lower right", fontsize=7, framealpha=0.9)
     fig.suptitle("Fig. 11: A* (blue) and improved A* key points (red); start = green square, "
                  "goal = blue star", fontsize=9.5)
     fig.tight_layout()
-    if save:
-        save_figure(fig, "fig11-astar-vs-improved")
     return fig
 
 
 SEGMENTS_TABLE = "reconstruction-segments"
 
 
-def segments_frame(save: bool = True):
+def segments_frame():
     """Every multiset of integer segment vectors that a key-point path with the paper's node
     count could be made of, for each query (:func:`agvpaper.paper.reconstruct.segment_multisets`,
-    monotone vectors; CSV ``reconstruction-segments``). Takes ~10 s, so it is cached with the
-    maps and rewritten only by ``reproduce --rerun``."""
+    monotone vectors). Takes ~10 s, so it is cached as ``data/results/reconstruction-segments.csv``
+    with the maps, written only by ``reproduce --rerun --only paper-reconstructed-maps``."""
     import pandas as pd
 
     from ..reconstruct import segment_multisets
@@ -170,32 +191,37 @@ def segments_frame(save: bool = True):
         for vecs, total in segment_multisets((gx - sx, gy - sy), length, n_seg):
             rows.append(dict(query=q, segments=n_seg, paper_length=length,
                              vectors=" ".join(f"({a},{b})" for a, b in vecs), length=total))
-    df = pd.DataFrame(rows)
-    if save:
-        save_table(df, SEGMENTS_TABLE, float_format="%.6f")
-    return df
+    return pd.DataFrame(rows)
 
 
-CANONICAL_RANGE_TABLE = "reconstruction-canonical-range"
+def load_segments():
+    """The cached :func:`segments_frame` (``data/results/reconstruction-segments.csv``)."""
+    import pandas as pd
+
+    return pd.read_csv(results_dir() / f"{SEGMENTS_TABLE}.csv")
 
 
-def canonical_range_frame(save: bool = True):
+@artefact("reconstruction-canonical-range", kind="table", float_format="%.3f",
+          description="Turns and improved A* rows over ALL shortest paths on the canonical map")
+def canonical_range_frame(canonical_map: str = CANONICAL_MAP, queries=QUERIES, variants=None):
     """What ANY optimal A* could report on the canonical map: for each query (with its
     :data:`~agvpaper.paper.variants.VARIANTS` move set), the exact least and most turns over all
     shortest paths (:func:`~agvpaper.paper.shortest_paths.turn_range_of_shortest_paths`) and the range of
     the improved A* (paper line of sight and loop) run on every one of them
     (:func:`~agvpaper.paper.shortest_paths.keypoint_range_of_shortest_paths`), beside the paper's numbers
-    and whether they are attainable (CSV ``reconstruction-canonical-range``; ~1 s)."""
+    and whether they are attainable (~1 s). Arguments as :func:`plans`."""
     import pandas as pd
 
     from ..shortest_paths import keypoint_range_of_shortest_paths, shortest_paths, turn_range_of_shortest_paths
 
-    canon = read_map(maps_dir() / f"{CANONICAL_MAP}.txt", name=CANONICAL_MAP)
-    targets = paper_targets(QUERIES)
+    variants = VARIANTS if variants is None else variants
+    canon = read_map(maps_dir() / f"{canonical_map}.txt", name=canonical_map)
+    targets = paper_targets(queries)
     cells = query_cells()
     rows = []
-    for q in QUERIES:
-        v = VARIANTS[q]
+    for q in queries:
+        v = variants[q]
+
         opts = dict(connectivity=v.connectivity, corner_cutting=v.corner_cutting)
         s, t = cells[q]
         lo, hi, n = turn_range_of_shortest_paths(canon, s, t, **opts)
@@ -214,26 +240,29 @@ def canonical_range_frame(save: bool = True):
             improved_turns_min=int(kr["turns"].min()), improved_turns_max=int(kr["turns"].max()),
             paper_improved=f"{int(ti['nodes'])} / {ti['length']:.3f} / {int(ti['turns'])}",
             paper_improved_attainable=bool(int(exact["paths"].sum()) > 0)))
-    df = pd.DataFrame(rows)
-    if save:
-        save_table(df, CANONICAL_RANGE_TABLE, float_format="%.3f")
-    return df
+    return pd.DataFrame(rows)
 
 
+def rerun_maps():
+    """Rerun the map searches (:data:`~agvpaper.paper.reconstruct.PLANS`, about 10 s) and
+    rewrite the maps, ``reconstruction-objective.csv`` and ``reconstruction-segments.csv``."""
+    reconstruct_paper_maps(PLANS, write=True)
+    return save_table(segments_frame(), SEGMENTS_TABLE, float_format="%.6f")
+
+
+@artefact("paper-reconstructed-maps", kind="map", rerun=rerun_maps,
+          description="The reconstructed paper maps (data/maps/paper_reconstructed_*.txt) and their objective terms")
 def build_maps():
     """Validate and load the committed reconstructed maps (the search is not rerun); return
-    their paths and the objective CSV's."""
+    their paths and the cached CSVs'."""
     load_reconstructed_maps()
     return [reconstructed_map_path(p.stem) for p in PLANS] + [
         results_dir() / f"{OBJECTIVE_TABLE}.csv", results_dir() / f"{SEGMENTS_TABLE}.csv"]
 
 
-def _rerun_maps():
-    reconstruct_paper_maps(PLANS, write=True)
-    segments_frame(save=True)
-
-
-def safe_test_frame(save: bool = True):
+@artefact("table2-safe-line-of-sight", kind="table",
+          description="Improved A* rows under the paper's and the safe obstacle test, refused segments")
+def safe_test_frame(canonical_map: str = CANONICAL_MAP, queries=QUERIES, variants=None):
     """The improved A* of every (environment, query) under the paper's obstacle test and under
     the safe one: metrics of both, and the key-point segments the paper's test accepts but the
     safe test refuses (they graze an obstacle corner or pass between two diagonally touching
@@ -245,35 +274,99 @@ def safe_test_frame(save: bool = True):
     from ...planning.metrics import path_metrics
 
     rows = []
-    for (env, q), (stem, g, res) in plans().items():
+    for (env, q), (stem, g, res) in plans(canonical_map, queries, variants).items():
         keys = res.key_points
+
         unsafe = [(a, c) for a, c in zip(keys, keys[1:]) if not line_of_sight(g, a, c, "safe")]
         safe = path_metrics(select_key_points(g, res.astar_path, line_of_sight="safe", mode="complete"))
         rows.append(dict(environment=env, query=q, map=stem,
                          paper_test=f"{res.metrics.nodes} / {res.metrics.length:.3f} / {res.metrics.turns}",
                          segments_refused_by_safe_test=" ".join(f"{a}->{c}" for a, c in unsafe) or "none",
                          safe_test=f"{safe.nodes} / {safe.length:.3f} / {safe.turns}"))
-    df = pd.DataFrame(rows)
-    if save:
-        save_table(df, "table2-safe-line-of-sight")
-    return df
+    return pd.DataFrame(rows)
 
 
-def _build_table():
-    table2_frame(save=True)
-    claims_frame(save=True)
-    canonical_range_frame(save=True)
-    safe_test_frame(save=True)
-    return [results_dir() / "table2-astar-vs-improved.csv", results_dir() / "table2-claims.csv",
-            results_dir() / f"{CANONICAL_RANGE_TABLE}.csv", results_dir() / "table2-safe-line-of-sight.csv"]
+
+def conclusion_range(algorithm: str, metric: str) -> tuple[float, float]:
+    """A range the paper's Sec. 5 states, e.g. ``("improved_vs_astar",
+    "length_reduction_pct_range")`` -> ``(2.0, 25.0)`` (from ``data/paper/reported.csv``)."""
+    from ..reported import reported
+
+    df = reported()
+    row = df[(df.table == "conclusion") & (df.algorithm == algorithm) & (df.metric == metric)]
+    if len(row) != 1:
+        raise InvalidQueryError(f"no single Sec. 5 range for {(algorithm, metric)} in data/paper/reported.csv")
+    lo, hi = (float(v) for v in row.value.iloc[0].split("-"))
+    return lo, hi
 
 
-ARTEFACTS = [
-    Artefact("paper-reconstructed-maps", "map",
-             "The reconstructed paper maps (data/maps/paper_reconstructed_*.txt) and their objective terms",
-             build_maps, rerun=_rerun_maps),
-    Artefact("fig11-astar-vs-improved", "figure",
-             "Fig. 11: A* vs improved A* paths, both queries, canonical and reconstructed maps", figure_builder(fig11_astar_vs_improved, "fig11-astar-vs-improved")),
-    Artefact("table2-astar-vs-improved", "table",
-             "Table 2 side by side (paper, ours, difference) and the Sec. 4.2 percentage claims", _build_table),
-]
+def conclusion_vs_astar_frame(planners=None):
+    """Sec. 5's "compared with the A-star algorithm, the path length ... is reduced by about
+    2 %-25 %, the number of inflection points reduced by about 20 %-70 %" on every map and
+    query we have (the maps of :func:`agvpaper.paper.artefacts.nb06_aco.comparison_maps`, both
+    A* variants of :func:`~agvpaper.paper.artefacts.nb06_aco.planner_variants`): our reduction
+    in % of the A* value, the paper's range and whether ours lies in it."""
+    import pandas as pd
+
+    from .nb06_aco import planner_rows
+
+    planners = planner_rows() if planners is None else planners
+    ranges = {m: conclusion_range("improved_vs_astar", f"{k}_reduction_pct_range")
+              for m, k in (("length", "length"), ("turns", "turn"))}
+    rows = []
+    for (m, q, variant), grp in planners.groupby(["map", "query", "variant"], sort=False):
+        by = grp.set_index("algorithm")
+        row = dict(map=m, query=q, variant=variant)
+        for metric, (lo, hi) in ranges.items():
+            a, i = float(by.loc["astar", metric]), float(by.loc["improved", metric])
+            pct = 100.0 * (a - i) / a if a else float("nan")
+            row.update({f"{metric}_reduction_pct": round(pct, 1), f"paper_{metric}_range": f"{lo:g}-{hi:g}",
+                        f"{metric}_in_range": bool(lo <= pct <= hi)})
+        row["status"] = ("fitted (by construction)" if m.startswith("paper_reconstructed") and (variant == "table2" or q == "q2")
+                         else "compared")
+        rows.append(row)
+    return pd.DataFrame(rows)
+
+
+CHILD_ORDERS_TABLE = "table2-child-orders"
+
+
+@artefact(CHILD_ORDERS_TABLE, kind="table", float_format="%.3f",
+          description="Canonical map: A* turns under every child order (8! or 4!) and every tie-break")
+def child_orders_frame(canonical_map: str = CANONICAL_MAP, queries=QUERIES, variants=None):
+    """Our A* on the canonical map under every order in which the children are generated (all
+    permutations of the query's 4 or 8 moves, ``astar(directions=...)``) and every tie-break of
+    :data:`agvpaper.planning.astar.TIE_BREAKS`: one row per (query, tie-break, resulting nodes,
+    length, turns) with the number of child orders that give it (about 10 s: 8! x 3 searches)."""
+    import itertools
+
+    import pandas as pd
+
+    from ...planning.astar import DIRECTIONS, TIE_BREAKS, astar
+    from ...planning.metrics import path_metrics
+
+    variants = VARIANTS if variants is None else variants
+    grid = read_map(maps_dir() / f"{canonical_map}.txt", name=canonical_map)
+    cells = query_cells()
+    rows = []
+    for q in queries:
+        v = variants[q]
+        s, t = cells[q]
+        opts = dict(connectivity=v.connectivity, corner_cutting=v.corner_cutting)
+        for tb in TIE_BREAKS:
+            count: dict[tuple, int] = {}
+            for order in itertools.permutations(DIRECTIONS[:v.connectivity]):
+                m = path_metrics(astar(grid, s, t, tie_break=tb, directions=order, **opts).path)
+                key = (m.nodes, round(m.length, 6), m.turns)
+                count[key] = count.get(key, 0) + 1
+            for (nodes, length, turns), k in sorted(count.items()):
+                rows.append(dict(map=canonical_map, query=q, moves=f"{v.connectivity}-connected", tie_break=tb,
+                                 nodes=nodes, length=length, turns=turns, child_orders=k))
+    return pd.DataFrame(rows)
+
+
+def load_child_orders():
+    """The committed :func:`child_orders_frame` (``data/results/table2-child-orders.csv``)."""
+    import pandas as pd
+
+    return pd.read_csv(results_dir() / f"{CHILD_ORDERS_TABLE}.csv")

@@ -2,10 +2,10 @@
 
 The ant colony is random, so its side of Table 3 is a distribution over seeds: a seed sweep
 (:func:`run_seed_sweep`, at least 20 seeds per map and query) is cached in
-``data/results/aco_seed_sweep.csv`` (one row per run, with the best path) and
-``data/results/aco_seed_sweep_curves.csv`` (per-iteration best and mean length and dead-ant
-share). ``python -m agvpaper reproduce --rerun --only aco_seed_sweep`` recomputes both; every
-other artefact here reads the cache (and computes it if it is missing).
+``data/results/aco-seed-sweep.csv`` (one row per run, with the best path) and
+``data/results/aco-seed-sweep-curves.csv`` (per-iteration best and mean length and dead-ant
+share), written only by :func:`rerun_seed_sweep` (``python -m agvpaper reproduce --rerun --only
+aco-seed-sweep-summary``); every other artefact here reads the cache.
 
 Settings:
 
@@ -34,16 +34,13 @@ from pathlib import Path
 import numpy as np
 
 from ...planning.aco import aco
-from ...planning.astar import astar
 from ...errors import AgvPaperError
-from ..registry import save_figure, save_table
 from ...grid import GridMap, cell_centre
 from ...mapio import read_map
-from ...planning.metrics import path_metrics
 from ..locations import maps_dir, results_dir
-from ...plotting import plot_cells_path, plot_grid, plot_path
+from ...plotting import planner_style, plot_cells_path, plot_grid, plot_path
 from ..reported import queries, reported_value
-from ..registry import Artefact, figure_builder
+from ..registry import artefact, save_table
 
 __all__ = [
     "SWEEP_SEEDS",
@@ -64,9 +61,10 @@ __all__ = [
     "claims_frame",
     "fig12_aco_vs_improved",
     "fig_aco_convergence",
+    "conclusion_vs_aco_frame",
 ]
 
-#: Seeds of the sweep (>= 20 per map and query, as the issue asks).
+#: Seeds of the sweep (30 per map and query).
 SWEEP_SEEDS: tuple[int, ...] = tuple(range(30))
 #: The ant colony's parameters: the canonical program's defaults.
 ACO_OPTIONS = dict(ants=50, iterations=100, alpha=1.0, beta=7.0, rho=0.3, q=1.0, tau0=8.0, corner_cutting=True)
@@ -78,8 +76,9 @@ SAME_MOVES = dict(connectivity=8, corner_cutting=True)
 #: The seed whose best path Fig. 12 draws (the first of the sweep; the sweep gives the spread).
 FIG12_SEED = 0
 
-SWEEP_CSV = "aco_seed_sweep"
-CURVES_CSV = "aco_seed_sweep_curves"
+SWEEP_CSV = "aco-seed-sweep"
+CURVES_CSV = "aco-seed-sweep-curves"
+FITTED = "fitted (by construction)"
 
 
 def comparison_maps() -> dict[str, GridMap]:
@@ -172,9 +171,10 @@ def run_seed_sweep(seeds=SWEEP_SEEDS, maps: dict[str, GridMap] | None = None, **
     return pd.DataFrame(runs), pd.DataFrame(curves)
 
 
-def rerun_seed_sweep() -> list[Path]:
-    """Recompute the cached sweep (``reproduce --rerun``); about a minute on 2 cores."""
-    runs, curves = run_seed_sweep()
+def rerun_seed_sweep(seeds=SWEEP_SEEDS, maps: dict[str, GridMap] | None = None, **aco_options) -> list[Path]:
+    """Recompute the cached sweep with :func:`run_seed_sweep` (same arguments) and write
+    ``aco-seed-sweep.csv`` and ``aco-seed-sweep-curves.csv``; about a minute on 2 cores."""
+    runs, curves = run_seed_sweep(seeds, maps, **aco_options)
     return [save_table(runs, SWEEP_CSV), save_table(curves, CURVES_CSV)]
 
 
@@ -183,12 +183,12 @@ def _cached(name):
 
     path = results_dir() / f"{name}.csv"
     if not path.exists():
-        rerun_seed_sweep()
+        raise FileNotFoundError(f"{path} is missing; run 'python -m agvpaper reproduce --rerun --only aco-seed-sweep-summary'")
     return pd.read_csv(path, keep_default_na=True, dtype={"path": str, "error": str})
 
 
 def load_seed_sweep():
-    """The cached runs (computed first if the file is missing)."""
+    """The cached runs (``data/results/aco-seed-sweep.csv``)."""
     df = _cached(SWEEP_CSV)
     df["path"] = df["path"].fillna("")
     df["error"] = df["error"].fillna("")
@@ -196,10 +196,12 @@ def load_seed_sweep():
 
 
 def load_seed_curves():
-    """The cached per-iteration curves (computed first if the file is missing)."""
+    """The cached per-iteration curves (``data/results/aco-seed-sweep-curves.csv``)."""
     return _cached(CURVES_CSV)
 
 
+@artefact("aco-seed-sweep-summary", kind="table", rerun=rerun_seed_sweep,
+          description=f"Sec. 4.3: ant colony seed sweep ({len(SWEEP_SEEDS)} seeds per map and query), summary")
 def sweep_summary(runs=None):
     """Mean, standard deviation (ddof = 1), min and max of length and turns per map and query."""
     import pandas as pd
@@ -248,7 +250,7 @@ def planner_rows(maps: dict[str, GridMap] | None = None):
 def _paper(table, q, alg, metric):
     try:
         return reported_value(table, q, alg, metric)
-    except KeyError:
+    except (KeyError, AgvPaperError):  # the paper prints no such value
         return math.nan
 
 
@@ -260,11 +262,21 @@ def _paper_kind(q, alg):
     return "/".join(sorted(kinds)) if len(kinds) else ""
 
 
+def _fitted_map(m: str, q: str = "q2", variant: str = "table2") -> bool:
+    """Whether the A* and improved A* rows of ``(m, q, variant)`` were fitted: the reconstructed
+    maps were searched for the ``table2`` options (for q2 the same as ``same-moves``)."""
+    return m.startswith("paper_reconstructed") and (variant == "table2" or q == "q2")
+
+
+@artefact("aco-table3", kind="table",
+          description="Table 3: A*, improved A* and ant colony, paper vs ours (over seeds); fitted rows labelled")
 def table3_frame(runs=None, planners=None, variant: str = "table2"):
     """Table 3 side by side: the paper's nodes, length and turns (``paper_*``; the ant colony's
     are ``derived`` from the text, not printed; the improved A* row of q2, lost from the printed
     Table 3, is taken from Table 2) beside ours. For the ant colony ``nodes``,
-    ``length`` and ``turns`` are means over the seeds, with std, min and max beside them."""
+    ``length`` and ``turns`` are means over the seeds, with std, min and max beside them.
+    ``status`` is ``fitted (by construction)`` for the A* and improved A* rows of the
+    reconstructed maps (searched until they gave the paper's numbers), ``compared`` otherwise."""
     import pandas as pd
 
     summ = sweep_summary(runs)
@@ -277,6 +289,7 @@ def table3_frame(runs=None, planners=None, variant: str = "table2"):
                 if not kind:  # Table 3 lost the improved row of q2; Table 2 prints it
                     table, kind = "table2", "printed (Table 2)"
                 row = dict(map=m, query=q, algorithm=alg, paper_kind=kind,
+                           status=FITTED if _fitted_map(m, q, variant) and alg != "aco" else "compared",
                            paper_nodes=_paper(table, q, alg, "nodes"), paper_length=_paper(table, q, alg, "length"),
                            paper_turns=_paper(table, q, alg, "turns"))
                 if alg == "aco":
@@ -292,7 +305,8 @@ def table3_frame(runs=None, planners=None, variant: str = "table2"):
                                    turns=p.turns.iloc[0])
                 rows.append(row)
     cols = ["map", "query", "algorithm", "moves", "paper_kind", "paper_nodes", "paper_length", "paper_turns", "nodes", "length",
-            "length_std", "length_min", "length_max", "turns", "turns_std", "turns_min", "turns_max", "seeds", "found"]
+            "length_std", "length_min", "length_max", "turns", "turns_std", "turns_min", "turns_max", "seeds", "found",
+            "status"]
     return pd.DataFrame(rows).reindex(columns=cols)
 
 
@@ -341,6 +355,15 @@ def _by_variant(runs, planners):
             yield (m, q, variant), grp
 
 
+def _claim_status(m: str, q: str, metric: str, variant: str) -> str:
+    if not _fitted_map(m, q, variant):
+        return "compared"
+    # on the q2 map the colony's length is the fitted A* length (the optimum of its own graph)
+    return FITTED if (q, metric) == ("q2", "length") else "improved A* side " + FITTED
+
+
+@artefact("aco-text43-claims", kind="table",
+          description="Sec. 4.3 text: +8 %/-70 % and -4 %/-40 % recomputed against every seed")
 def claims_frame(runs=None, planners=None):
     """The Sec. 4.3 claims recomputed: improved minus ant colony, absolute and in % of the ant
     colony's value (the paper's base: 1.897 / 23.550 = 8 %, 4 / 10 = 40 %).
@@ -350,7 +373,9 @@ def claims_frame(runs=None, planners=None):
     is shorter / turns less), improved (ours), aco_mean, change_vs_mean, pct_vs_mean,
     pct_min, pct_max (over the seeds: the spread of the claim), and the share of seeds for
     which the claim's direction holds (``same_sign_share``; differences within 1e-6 count as
-    ties, which the cache's 6-decimal lengths cannot resolve). Numbers are rounded to 3 decimals.
+    ties, which the cache's 6-decimal lengths cannot resolve), and ``status`` (what the
+    reconstruction fixed: ``fitted (by construction)`` where both sides follow from the fit).
+    Numbers are rounded to 3 decimals.
     """
     import pandas as pd
 
@@ -373,7 +398,8 @@ def claims_frame(runs=None, planners=None):
                              paper_pct=sign * reported_value("text43", q, "improved_vs_aco", pname),
                              improved=ours, aco_mean=mean, change_vs_mean=ours - mean,
                              pct_vs_mean=100 * (ours - mean) / mean, pct_min=pct.min(), pct_max=pct.max(),
-                             same_sign_share=float(np.mean(np.sign(np.round(ours - per_seed, 6)) == sign))))
+                             same_sign_share=float(np.mean(np.sign(np.round(ours - per_seed, 6)) == sign)),
+                             status=_claim_status(m, q, metric, variant)))
     df = pd.DataFrame(rows)
     num = df.select_dtypes("number").columns
     df[num] = df[num].round(3) + 0.0  # + 0.0 turns a rounded -0.0 into 0.0
@@ -383,14 +409,17 @@ def claims_frame(runs=None, planners=None):
 # --- figures ----------------------------------------------------------------------------------
 
 
-def fig12_aco_vs_improved(save: bool = True, runs=None, planners=None, variant: str = "table2"):
-    """Fig. 12 redrawn: ant colony best path (seed :data:`FIG12_SEED`) and improved A* key
-    points (``variant`` of :func:`planner_variants`), one panel per map and query."""
+@artefact("fig12-aco-vs-improved", kind="figure", description="Fig. 12: ant colony vs improved A* paths")
+def fig12_aco_vs_improved(runs=None, planners=None, variant: str = "table2", seed: int = FIG12_SEED,
+                          maps: dict[str, GridMap] | None = None):
+    """Fig. 12 redrawn: ant colony best path (``seed``) and improved A* key points (``variant``
+    of :func:`planner_variants`), one panel per map (``maps``, default :func:`comparison_maps`)
+    and query, in the planners' colours (:data:`agvpaper.plotting.PLANNER_STYLES`)."""
     import matplotlib.pyplot as plt
 
     runs = load_seed_sweep() if runs is None else runs
     planners = planner_rows() if planners is None else planners
-    maps = comparison_maps()
+    maps = comparison_maps() if maps is None else maps
     panels = [(m, q) for m in maps for q in map_queries(m)]
     nrows = (len(panels) + 1) // 2
     fig, axes = plt.subplots(nrows, 2, figsize=(8.8, 5.0 * nrows), squeeze=False)
@@ -399,17 +428,18 @@ def fig12_aco_vs_improved(save: bool = True, runs=None, planners=None, variant: 
     for ax, (m, q) in zip(axes.flat, panels):
         grid = maps[m]
         plot_grid(ax, grid)
-        r = runs[(runs["map"] == m) & (runs["query"] == q) & (runs.seed == FIG12_SEED)]
-        title = f"{m}, {q}"
+        r = runs[(runs["map"] == m) & (runs["query"] == q) & (runs.seed == seed)]
+        title = f"{m}, {q}" + (f"\nimproved A* {FITTED}" if _fitted_map(m, q, variant) else "")
+        sa, si = planner_style("aco"), planner_style("improved")
         if len(r) and r.found.iloc[0]:
             cells = _path_cells(r.path.iloc[0])
-            plot_cells_path(ax, cells, color="tab:orange", marker=".", linewidth=3.2, alpha=0.75,
-                            label=f"ant colony (seed {FIG12_SEED}): {r.length.iloc[0]:.3f}, {int(r.turns.iloc[0])} turns")
+            plot_cells_path(ax, cells, color=sa["color"], marker=".", linewidth=3.2, alpha=0.6,
+                            label=f"ant colony (seed {seed}): {r.length.iloc[0]:.3f}, {int(r.turns.iloc[0])} turns")
         imp = planners[(planners["map"] == m) & (planners["query"] == q) & (planners.algorithm == "improved")
                        & (planners.variant == variant)]
         if len(imp):
             keys = _path_cells(imp.path.iloc[0])
-            plot_path(ax, [cell_centre(c) for c in keys], color="tab:blue", marker="o", linewidth=1.4,
+            plot_path(ax, [cell_centre(c) for c in keys], color=si["color"], marker=si["marker"], linewidth=1.4,
                       label=f"improved A* ({imp.moves.iloc[0]}): {imp.length.iloc[0]:.3f}, "
                             f"{int(imp.turns.iloc[0])} turns")
         else:
@@ -417,16 +447,15 @@ def fig12_aco_vs_improved(save: bool = True, runs=None, planners=None, variant: 
         ax.set_title(title, fontsize=9)
         if ax.get_legend_handles_labels()[0]:
             ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.13), fontsize=7, frameon=False)
-    fig.suptitle("Fig. 12 redrawn: ant colony (canonical program) vs improved A*", fontsize=10)
+    fig.suptitle("Fig. 12 redrawn: ant colony (canonical program, purple) vs improved A* (red)", fontsize=10)
     fig.tight_layout()
-    if save:
-        save_figure(fig, "fig12-aco-vs-improved")
     return fig
 
 
-def fig_aco_convergence(save: bool = True, curves=None):
-    """Convergence: best and mean length per iteration for seed :data:`FIG12_SEED`, the median
-    running best over all seeds (band: min to max), and the dead-ant share (right axis)."""
+@artefact("aco-convergence", kind="figure", description="Ant colony convergence and dead-ant share")
+def fig_aco_convergence(curves=None, seed: int = FIG12_SEED):
+    """Convergence: best and mean length per iteration for ``seed``, the median running best
+    over all seeds (band: min to max), and the dead-ant share (right axis)."""
     import matplotlib.pyplot as plt
 
     curves = load_seed_curves() if curves is None else curves
@@ -447,9 +476,9 @@ def fig_aco_convergence(save: bool = True, curves=None):
             lo, hi = np.nanmin(running, axis=1), np.nanmax(running, axis=1)
         ax.fill_between(it, lo, hi, color="tab:green", alpha=0.15, lw=0, label=f"running best, {wide.shape[1]} seeds (min-max)")
         ax.plot(it, med, color="tab:green", lw=1.6, label="running best, median over seeds")
-        s0 = c[c.seed == FIG12_SEED]
-        ax.plot(s0.iteration, s0.best_length, color="tab:orange", lw=1.0, label=f"best of iteration (seed {FIG12_SEED})")
-        ax.plot(s0.iteration, s0.mean_length, color="tab:red", lw=1.0, ls="--", label=f"mean of arrived ants (seed {FIG12_SEED})")
+        s0 = c[c.seed == seed]
+        ax.plot(s0.iteration, s0.best_length, color="tab:orange", lw=1.0, label=f"best of iteration (seed {seed})")
+        ax.plot(s0.iteration, s0.mean_length, color="tab:red", lw=1.0, ls="--", label=f"mean of arrived ants (seed {seed})")
         ax.set_xlabel("iteration")
         ax.set_ylabel("path length")
         ax.set_title(f"{m}, {q}", fontsize=9)
@@ -463,37 +492,33 @@ def fig_aco_convergence(save: bool = True, curves=None):
     fig.suptitle("Ant colony convergence (K = 100 iterations, M = 50 ants)", fontsize=10)
     fig.tight_layout(rect=(0, 0.6 / (3.4 * nrows + 0.4), 1, 1))
     fig.legend(h1 + h2, l1 + l2, loc="lower center", ncol=3, fontsize=7.5, frameon=False)
-    if save:
-        save_figure(fig, "aco-convergence")
     return fig
 
 
-# --- registry ---------------------------------------------------------------------------------
 
+def conclusion_vs_aco_frame(runs=None, planners=None, variant: str = "table2"):
+    """Sec. 5's "compared with the Ant colony algorithm, the number of inflection points reduced
+    by about 30 %-70 %" on every map and query of the sweep: the improved A*'s (``variant``)
+    turn reduction in % of the colony's mean turns and over single seeds (min, max), the share of
+    seeds inside the paper's range, and the range."""
+    import pandas as pd
 
+    from .nb05_table2 import conclusion_range
 
-
-def _build_sweep_summary():
-    out = save_table(sweep_summary(), "aco_seed_sweep_summary")
-    return [results_dir() / f"{SWEEP_CSV}.csv", results_dir() / f"{CURVES_CSV}.csv", out]
-
-
-def _build_table3():
-    return save_table(table3_frame(), "aco_table3")
-
-
-def _build_claims():
-    return save_table(claims_frame(), "aco_text43_claims")
-
-
-ARTEFACTS = [
-    Artefact("aco_seed_sweep", "table",
-             f"Sec. 4.3: ant colony seed sweep ({len(SWEEP_SEEDS)} seeds per map and query) and its summary",
-             _build_sweep_summary, rerun=rerun_seed_sweep),
-    Artefact("aco_table3", "table", "Table 3: A*, improved A* and ant colony, paper vs ours (over seeds)", _build_table3),
-    Artefact("aco_text43_claims", "table", "Sec. 4.3 text: +8 %/-70 % and -4 %/-40 % recomputed", _build_claims),
-    Artefact("fig12-aco-vs-improved", "figure", "Fig. 12: ant colony vs improved A* paths",
-             figure_builder(fig12_aco_vs_improved, "fig12-aco-vs-improved")),
-    Artefact("aco-convergence", "figure", "Ant colony convergence and dead-ant share",
-             figure_builder(fig_aco_convergence, "aco-convergence")),
-]
+    runs = load_seed_sweep() if runs is None else runs
+    planners = planner_rows() if planners is None else planners
+    lo, hi = conclusion_range("improved_vs_aco", "turn_reduction_pct_range")
+    rows = []
+    for (m, q), grp in runs[runs.found].groupby(["map", "query"], sort=False):
+        imp = planners[(planners["map"] == m) & (planners["query"] == q) & (planners.algorithm == "improved")
+                       & (planners.variant == variant)]
+        if not len(imp):
+            continue
+        turns = grp.turns.astype(float).to_numpy()
+        ours = float(imp.turns.iloc[0])
+        red = 100.0 * (turns - ours) / turns
+        rows.append(dict(map=m, query=q, variant=variant, improved_turns=ours, aco_turns_mean=round(turns.mean(), 2),
+                         reduction_pct_vs_mean=round(100.0 * (turns.mean() - ours) / turns.mean(), 1),
+                         reduction_pct_min=round(red.min(), 1), reduction_pct_max=round(red.max(), 1),
+                         seeds_in_range=float(np.mean((red >= lo) & (red <= hi))), paper_range=f"{lo:g}-{hi:g}"))
+    return pd.DataFrame(rows)

@@ -1,23 +1,32 @@
 """Notebook 07 (Sec. 4.3): Fig. 13 from the paper's formulas, the measured scaling behind it,
 and Table 4 (calculation times) side by side with ours.
 
-Everything here reads the cached CSVs of :mod:`agvpaper.paper.sweep` (``complexity_sweep.csv``,
-``table4_timings.csv``); ``python -m agvpaper reproduce --rerun`` recomputes them.
+Everything here reads two cached CSVs in ``data/results/``: ``complexity-sweep.csv`` (the sweep
+of :mod:`agvpaper.paper.sweep` on random maps) and ``table4-timings.csv`` (the paper's two
+queries on the 20x20 maps). Only :func:`rerun_sweep` and :func:`rerun_table4_timings` write
+them (``python -m agvpaper reproduce --rerun``).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
+from ...plotting import planner_style
 from ..complexity import PAPER_NC, fit_loglog_slope, t_ant, t_astar, t_heap_astar, t_improved_astar
-from ..registry import save_figure, save_table
 from ..locations import results_dir
-from ..registry import Artefact, figure_builder
-from ..sweep import load_sweep, load_table4_timings, rerun_sweep, rerun_table4_timings
+from ..registry import artefact, save_table
+from ..sweep import SWEEP_DENSITIES, run_sweep, time_paper_queries
 
 __all__ = [
     "ALGORITHM_LABELS",
     "FIT_MIN_SIZE",
+    "SWEEP_SEEDS",
+    "rerun_sweep",
+    "load_sweep",
+    "rerun_table4_timings",
+    "load_table4_timings",
+    "overhead_frame",
+    "time_claims_frame",
     "model_frame",
     "slopes_frame",
     "load_slopes",
@@ -32,12 +41,57 @@ ALGORITHM_LABELS = {
     "improved": "improved A* (A* + key points)",
     "aco": "ant colony (50 ants, 100 it.)",
 }
-_COLORS = {"astar": "tab:blue", "dijkstra": "tab:purple", "improved": "tab:green", "aco": "tab:red"}
+_COLORS = {alg: planner_style(alg)["color"] for alg in ALGORITHM_LABELS}
 #: Slopes are fitted on maps of at least this side length (smaller maps are dominated by
 #: fixed per-call overheads).
 FIT_MIN_SIZE = 64
 #: The map size of the paper's experiments (20x20 nodes), where the relative curves are 1.
 PAPER_N = 400
+#: Seeds of the random maps of the sweep (one map per size, density and seed).
+SWEEP_SEEDS: tuple[int, ...] = (0,)
+SWEEP_CSV = "complexity-sweep"
+TIMINGS_CSV = "table4-timings"
+
+
+def rerun_sweep(sizes=None, densities=SWEEP_DENSITIES, seeds=SWEEP_SEEDS):
+    """Rerun the sweep (:mod:`agvpaper.paper.sweep`; a few minutes on two cores) and write
+    ``data/results/complexity-sweep.csv``.
+
+    Parameters
+    ----------
+    sizes : dict, optional
+        Map side lengths per algorithm (``"astar"``, ``"dijkstra"``, ``"improved"``, ``"aco"``);
+        default :data:`agvpaper.paper.sweep.SWEEP_SIZES`.
+    densities, seeds : sequences
+        Obstacle densities and map seeds (:func:`agvpaper.paper.sweep.random_square_map`).
+    """
+    return save_table(run_sweep(sizes=sizes, densities=densities, seeds=seeds), SWEEP_CSV, float_format="%.6g")
+
+
+def _cached(name: str, hint: str):
+    import pandas as pd
+
+    path = results_dir() / f"{name}.csv"
+    if not path.exists():
+        raise FileNotFoundError(f"{path} is missing; run 'python -m agvpaper reproduce --rerun --only {hint}'")
+    return pd.read_csv(path)
+
+
+def load_sweep():
+    """The cached sweep, ``data/results/complexity-sweep.csv``."""
+    return _cached(SWEEP_CSV, "complexity-slopes")
+
+
+def rerun_table4_timings(improved_repeats: int = 51, aco_repeats: int = 5):
+    """Time the paper's two queries again (:func:`agvpaper.paper.sweep.time_paper_queries`, under
+    a minute) and write ``data/results/table4-timings.csv``."""
+    t = time_paper_queries(improved_repeats=improved_repeats, aco_repeats=aco_repeats)
+    return save_table(t, TIMINGS_CSV, float_format="%.6g")
+
+
+def load_table4_timings():
+    """The cached Table 4 timings, ``data/results/table4-timings.csv``."""
+    return _cached(TIMINGS_CSV, "table4-comparison")
 
 
 def model_frame(n=None):
@@ -56,14 +110,17 @@ def model_frame(n=None):
     )
 
 
-def slopes_frame(sweep=None):
+@artefact("complexity-slopes", kind="table", rerun=rerun_sweep,
+          description="Sec. 4.3: fitted log-log slopes of the measured sweep")
+def slopes_frame(sweep=None, fit_min_size: int = FIT_MIN_SIZE):
     """Fitted log-log slopes of the measured sweep, per algorithm and obstacle density.
 
     Columns: algorithm, density, quantity (``wall_ms``, ``expanded``, ``pushes``), the map
     sizes used (sides ``>= FIT_MIN_SIZE``; for the ant colony every size on which at least
     half of the runs reached the goal), the fitted slope, and the local slope of the
     paper's model for that algorithm over the same range of ``n`` (Eq. 22 for the A* rows,
-    Eq. 24 for the ant colony) for comparison.
+    Eq. 24 for the ant colony) for comparison. The A* rows and the ant colony rows are fitted
+    over different size ranges (``size_min`` .. ``size_max``).
     """
     import pandas as pd
 
@@ -75,7 +132,7 @@ def slopes_frame(sweep=None):
             # ends early and the run time measures how soon, not the algorithm's growth
             sub = sub[(sub.found >= 0.5) & np.isfinite(sub.wall_ms)]
         else:
-            sub = sub[(sub["size"] >= FIT_MIN_SIZE) & np.isfinite(sub.wall_ms)]
+            sub = sub[(sub["size"] >= fit_min_size) & np.isfinite(sub.wall_ms)]
         if sub["n"].nunique() < 2:
             continue
         n = sub["n"].to_numpy(float)
@@ -92,23 +149,37 @@ def slopes_frame(sweep=None):
 
 
 def load_slopes():
-    """The committed slopes, ``data/results/complexity_slopes.csv`` (what :func:`slopes_frame`
-    gave on the committed sweep; ``reproduce --only complexity_slopes`` rewrites it)."""
+    """The committed slopes, ``data/results/complexity-slopes.csv`` (what :func:`slopes_frame`
+    gave on the committed sweep, whose wall times it fixes; computed if the file is missing)."""
     import pandas as pd
 
-    path = results_dir() / "complexity_slopes.csv"
-    if not path.exists():
-        _build_slopes()
-    return pd.read_csv(path)
+    path = results_dir() / "complexity-slopes.csv"
+    return pd.read_csv(path) if path.exists() else slopes_frame()
 
 
+def overhead_frame(sweep=None):
+    """What the key-point pass costs: per map size and density, the median wall time of A* and
+    of the improved A* (the same A*, then key-point selection) in the sweep, their difference
+    and ratio."""
+    df = load_sweep() if sweep is None else sweep
+    w = df[df.algorithm.isin(["astar", "improved"])].pivot_table(
+        index=["size", "density"], columns="algorithm", values="wall_ms")
+    w = w.rename(columns={"astar": "astar_ms", "improved": "improved_ms"}).reset_index()
+    w.columns.name = None
+    w["keypoint_pass_ms"] = w.improved_ms - w.astar_ms
+    w["improved_over_astar"] = w.improved_ms / w.astar_ms
+    return w
+
+
+@artefact("table4-comparison", kind="table", rerun=rerun_table4_timings,
+          description="Table 4: paper's seconds vs ours, ACO / improved A* ratio")
 def table4_frame(timings=None):
     """Table 4 side by side: paper's MATLAB seconds and ours, with the ACO / improved ratios.
 
     One row per map and query; a reconstructed map (``paper_reconstructed_*``) only for the
     query it was reconstructed for (:func:`agvpaper.paper.artefacts.nb06_aco.map_queries`). The
     paper's seconds and its "shortened about 93 % / 97 %" come from ``data/paper/reported.csv``;
-    ours are the medians in ``table4_timings.csv``.
+    ours are the medians in ``table4-timings.csv``.
     """
     import pandas as pd
 
@@ -141,7 +212,8 @@ def table4_frame(timings=None):
 # --- figures --------------------------------------------------------------------------------
 
 
-def fig13_complexity_models(save: bool = True):
+@artefact("fig13-complexity-models", kind="figure", description="Fig. 13: the paper's Eqs. 22-24 (linear and log-log)")
+def fig13_complexity_models():
     """Fig. 13 redrawn from Eqs. 22-24 (Nc = 100): (a) linear axes as the paper, (b) log-log.
 
     x is the number of map nodes n, y the operation count T(n). Panel (b) adds the textbook
@@ -174,17 +246,18 @@ def fig13_complexity_models(save: bool = True):
     ax2.legend(fontsize=7, loc="upper left")
     ax2.grid(alpha=0.3)
     fig.tight_layout()
-    if save:
-        save_figure(fig, "fig13-complexity-models")
     return fig
 
 
-def fig13_complexity_measured(save: bool = True, sweep=None):
+@artefact("fig13-complexity-measured", kind="figure",
+          description="Fig. 13 measured: work and wall time vs map nodes (sweep cache)")
+def fig13_complexity_measured(sweep=None, fit_min_size: int = FIT_MIN_SIZE):
     """The measured scaling on the axes of Fig. 13 (x = map nodes n), log-log.
 
     (a) Work counts of A* (Euclidean H) and of A* with H = 0 (which expands every node, the
     case Eq. 22 assumes): expanded nodes and heap pushes against n, at each obstacle density,
-    with the lines n and 8 n log2 n and Eq. 22.
+    with the lines n and 8 n log2 n and Eq. 22; the legend gives the marker of each density
+    and the slopes fitted on sides ``>= fit_min_size``.
     (b) Wall time relative to the 20x20 map (n = 400) for every algorithm at density 0.2,
     beside the paper's models normalised the same way.
     """
@@ -192,34 +265,38 @@ def fig13_complexity_measured(save: bool = True, sweep=None):
 
     df = load_sweep() if sweep is None else sweep
     fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(11, 4.6))
+    from matplotlib.lines import Line2D
+
     markers = {0.0: "o", 0.1: "s", 0.2: "^", 0.3: "D"}
     for alg in ("astar", "dijkstra"):
         sub = df[df.algorithm == alg]
+        fitted = []
+        for dens in (0.0, 0.2):
+            fit = sub[(sub["size"] >= fit_min_size) & (sub.density == dens)]
+            if fit["n"].nunique() >= 2 and not (alg == "dijkstra" and dens == 0.0):
+                fitted.append(f"{fit_loglog_slope(fit.n, fit.pushes)[0]:.2f} at density {dens:g}")
+        slope = f" (slope {', '.join(fitted)})" if fitted else ""
         for dens, d in sub.groupby("density"):
             ax1.loglog(d.n, d.pushes, marker=markers.get(dens, "o"), ms=3.5, lw=0.8, color=_COLORS[alg], alpha=0.85,
-                       label=f"{ALGORITHM_LABELS[alg]}: pushes" if dens == 0.2 else None)
-        for dens, dy in ((0.2, 2.2 if alg == "dijkstra" else 0.5), (0.0, 1.0)):
-            fit = sub[(sub["size"] >= FIT_MIN_SIZE) & (sub.density == dens)]
-            if alg == "dijkstra" and dens == 0.0 or fit["n"].nunique() < 2:
-                continue
-            s, _ = fit_loglog_slope(fit.n, fit.pushes)
-            last = fit[fit.n == fit.n.max()]
-            what = "empty map" if dens == 0.0 else f"density {dens:g}"
-            ax1.text(float(last.n.iloc[0]) * 1.25, float(last.pushes.iloc[0]) * dy, f"slope {s:.2f} ({what})",
-                     fontsize=6.5, color=_COLORS[alg], va="center")
+                       label=f"{ALGORITHM_LABELS[alg]}: pushes{slope}" if dens == 0.2 else None)
     n = np.geomspace(df.n.min(), df.n.max(), 100)
     ax1.loglog(n, t_heap_astar(n), color="0.4", ls="--", lw=1, label="$8n\\log_2 n$")
     ax1.loglog(n, n, color="0.6", ls=":", lw=1, label="$n$")
-    ax1.loglog(n, t_astar(n), color=_COLORS["improved"], ls="-.", lw=1, label="Eq. 22: $8n^2\\log_2 n$")
-    ax1.set_xlim(df.n.min() / 1.5, df.n.max() * 40)
+    ax1.loglog(n, t_astar(n), color="0.2", ls="-.", lw=1, label="Eq. 22: $8n^2\\log_2 n$")
+    ax1.set_xlim(df.n.min() / 1.3, df.n.max() * 1.3)
     ax1.set_xlabel("number of map nodes n")
-    ax1.set_ylabel("heap pushes (markers: density 0, 0.1, 0.2, 0.3)")
+    ax1.set_ylabel("heap pushes")
     ax1.set_title("(a) measured work of A*: heap pushes vs the models", fontsize=9)
-    ax1.legend(fontsize=6.5, loc="upper left")
+    handles, labels = ax1.get_legend_handles_labels()
+    for dens, mk in markers.items():
+        if (df.density == dens).any():
+            handles.append(Line2D([], [], color="0.3", marker=mk, ls="none", ms=3.5))
+            labels.append(f"density {dens:g}")
+    ax1.legend(handles, labels, fontsize=6.5, loc="upper left")
     ax1.grid(alpha=0.3)
 
     dens = 0.2
-    slopes = slopes_frame(df)
+    slopes = slopes_frame(df, fit_min_size)
     for alg in ("astar", "dijkstra", "improved", "aco"):
         d = df[(df.algorithm == alg) & (df.density == dens)].sort_values("n")
         base = d.wall_ms[d.n == PAPER_N]
@@ -235,7 +312,7 @@ def fig13_complexity_measured(save: bool = True, sweep=None):
                        label="ant colony: most runs found no path")
     n = np.geomspace(PAPER_N, df.n.max(), 100)
     ax2.loglog(n, t_ant(n) / t_ant(PAPER_N), color=_COLORS["aco"], ls="-.", lw=1, label="Eq. 24 / Eq. 24 at n = 400")
-    ax2.loglog(n, t_astar(n) / t_astar(PAPER_N), color=_COLORS["improved"], ls="-.", lw=1, label="Eq. 22 / Eq. 22 at n = 400")
+    ax2.loglog(n, t_astar(n) / t_astar(PAPER_N), color="0.2", ls="-.", lw=1, label="Eq. 22 / Eq. 22 at n = 400")
     ax2.loglog(n, t_heap_astar(n) / t_heap_astar(PAPER_N), color="0.4", ls="--", lw=1, label="$8n\\log_2 n$, same")
     ax2.set_xlabel("number of map nodes n")
     ax2.set_ylabel("T(n) / T(400)")
@@ -243,30 +320,36 @@ def fig13_complexity_measured(save: bool = True, sweep=None):
     ax2.legend(fontsize=6.5, loc="upper left")
     ax2.grid(alpha=0.3)
     fig.tight_layout()
-    if save:
-        save_figure(fig, "fig13-complexity-measured")
     return fig
 
 
-# --- registry ---------------------------------------------------------------------------------
 
+def time_claims_frame(sweep=None, timings=None):
+    """The paper's two time claims that Table 4 does not settle, against our measurements:
 
+    * the abstract's "the improved A-star algorithm is proposed to optimize ... path planning
+      time" against A*: the improved A* is A* plus a pass over its path, so it can only take
+      longer; ``ours_min``, ``ours_median``, ``ours_max`` summarise the ratio improved / A* over
+      every map of the sweep (:func:`overhead_frame`; A* and improved A* are timed in separate
+      runs, so a ratio just below 1 is timing noise), ``holds`` whether the median is below 1;
+    * Sec. 5's "the program operation time is reduced by about 95 %" against the ant colony:
+      our reduction on every map and query of :func:`table4_frame`.
+    """
+    import pandas as pd
 
+    from ..reported import reported_value
 
-def _build_slopes():
-    return save_table(slopes_frame(), "complexity_slopes")
-
-
-def _build_table4():
-    return save_table(table4_frame(), "table4_comparison")
-
-
-ARTEFACTS = [
-    Artefact("fig13-complexity-models", "figure", "Fig. 13: the paper's Eqs. 22-24 (linear and log-log)",
-             figure_builder(fig13_complexity_models, "fig13-complexity-models")),
-    Artefact("fig13-complexity-measured", "figure", "Fig. 13 measured: work and wall time vs map nodes (sweep cache)",
-             figure_builder(fig13_complexity_measured, "fig13-complexity-measured"), rerun=rerun_sweep),
-    Artefact("complexity_slopes", "table", "Sec. 4.3: fitted log-log slopes of the measured sweep", _build_slopes),
-    Artefact("table4_comparison", "table", "Table 4: paper's seconds vs ours, ACO / improved A* ratio",
-             _build_table4, rerun=rerun_table4_timings),
-]
+    ov = overhead_frame(sweep)
+    t4 = table4_frame(timings)
+    red = t4.ours_time_reduction_pct.dropna()
+    paper95 = reported_value("conclusion", "all", "improved_vs_aco", "time_reduction_pct")
+    return pd.DataFrame([
+        dict(claim="abstract: improved A* reduces planning time (vs A*)", measure="time improved / time A*",
+             paper="< 1", ours_min=round(float(ov.improved_over_astar.min()), 2),
+             ours_median=round(float(ov.improved_over_astar.median()), 2),
+             ours_max=round(float(ov.improved_over_astar.max()), 2), cases=len(ov),
+             holds=bool(ov.improved_over_astar.median() < 1)),
+        dict(claim="Sec. 5: operation time reduced by about 95 % (vs ant colony)", measure="time reduction %",
+             paper=f"{paper95:g}", ours_min=round(float(red.min()), 2), ours_median=round(float(red.median()), 2),
+             ours_max=round(float(red.max()), 2), cases=len(red), holds=bool((red >= paper95).all())),
+    ])
