@@ -7,7 +7,7 @@ from functools import lru_cache
 from ..errors import InvalidQueryError
 from .locations import paper_dir
 
-__all__ = ["reported", "reported_value", "queries"]
+__all__ = ["reported", "reported_value", "queries", "conclusion_range"]
 
 
 @lru_cache(maxsize=None)
@@ -37,3 +37,14 @@ def queries() -> dict[str, tuple[tuple[int, int], tuple[int, int]]]:
 
     df = pd.read_csv(paper_dir() / "queries.csv")
     return {r.query: ((int(r.start_x), int(r.start_y)), (int(r.goal_x), int(r.goal_y))) for r in df.itertuples()}
+
+
+def conclusion_range(algorithm: str, metric: str) -> tuple[float, float]:
+    """A range the paper's Sec. 5 states, e.g. ``("improved_vs_astar",
+    "length_reduction_pct_range")`` -> ``(2.0, 25.0)`` (from ``data/paper/reported.csv``)."""
+    df = reported()
+    row = df[(df.table == "conclusion") & (df.algorithm == algorithm) & (df.metric == metric)]
+    if len(row) != 1:
+        raise InvalidQueryError(f"no single Sec. 5 range for {(algorithm, metric)} in data/paper/reported.csv")
+    lo, hi = (float(v) for v in row.value.iloc[0].split("-"))
+    return lo, hi

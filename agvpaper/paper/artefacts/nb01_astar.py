@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from ...grid import GridMap, cell_centre
 from ...planning.astar import DIRECTIONS, PlanResult, astar
-from ...plotting import plot_cells_path, plot_grid, planner_style
+from ...plotting import planner_style, plot_cells_path, plot_grid
 from ..registry import artefact
 
 __all__ = ["worked_example_map", "worked_example", "tables_frame", "events_frame", "fig01_children_directions", "fig02_worked_example"]

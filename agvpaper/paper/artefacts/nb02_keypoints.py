@@ -4,8 +4,10 @@ line-of-sight counterexamples."""
 
 from __future__ import annotations
 
+from ...errors import NoPathError
 from ...grid import GridMap, cell_centre
 from ...mapio import read_map
+from ...planning.astar import astar
 from ...planning.geometry import (
     blocking_cells,
     cell_vertices,
@@ -20,9 +22,10 @@ from ...planning.geometry import (
 )
 from ...planning.keypoints import improved_astar, key_point_trace, select_key_points
 from ...planning.metrics import path_metrics
-from ...plotting import plot_cells_path, plot_grid, planner_style
+from ...plotting import planner_style, plot_cells_path, plot_grid
 from ..locations import maps_dir
 from ..registry import artefact
+from ..reported import queries
 
 __all__ = [
     "FIG4_CASES",
@@ -395,7 +398,6 @@ def canonical_comparison(orientations=("bottom", "top")):
     """
     import pandas as pd
 
-    from ..reported import queries
 
     rows = []
     for orient in orientations:
@@ -419,7 +421,6 @@ def sec3_collinear_leftover():
     """Left: the small leftover map; right: the canonical map (bottom, q2) where it happens too."""
     import matplotlib.pyplot as plt
 
-    from ..reported import queries
 
     fig, axes = plt.subplots(1, 2, figsize=(11, 6), gridspec_kw={"width_ratios": [1, 2.2]}, layout="constrained")
     g, path = leftover_map(), leftover_path()
@@ -501,7 +502,6 @@ def sec3_line_of_sight_counterexample():
     """Three maps where ``line_of_sight="paper"`` lets a segment through that ``"safe"`` refuses."""
     import matplotlib.pyplot as plt
 
-    from ..reported import queries
 
     fig, axes = plt.subplots(1, 3, figsize=(14, 5.8), gridspec_kw={"width_ratios": [1, 1, 1.6]}, layout="constrained")
     g = shared_corner_map()
@@ -545,8 +545,6 @@ def corner_census(n_queries: int = 2000, seed: int = 0, *, corner_cutting: bool 
     """
     import numpy as np
 
-    from ...planning.astar import astar
-    from ...errors import NoPathError
 
     rng = np.random.default_rng(seed)
     out = {"queries": 0, "differ (paper vs safe)": 0, "chords": 0, "chords grazing one obstacle": 0,

@@ -8,9 +8,6 @@ import math
 from ...grid import cell_centre
 from ...mapio import read_map
 from ...planning.keypoints import improved_astar
-from ...plotting import plot_cells_path, plot_grid, planner_style
-from ..locations import maps_dir
-from ..registry import artefact
 from ...planning.rotation import (
     ALPHA_CONVENTIONS,
     GRID_HEADINGS,
@@ -21,6 +18,10 @@ from ...planning.rotation import (
     table1_rows,
     turn_instructions,
 )
+from ...plotting import planner_style, plot_cells_path, plot_grid
+from ..locations import maps_dir
+from ..registry import artefact
+from ..reported import queries
 
 __all__ = [
     "FIG8_POINTS",
@@ -176,7 +177,6 @@ def table1_grid_figure():
 def example_key_points(map_name: str = EXAMPLE_MAP, query: str = EXAMPLE_QUERY):
     """The improved A* (library defaults) on ``data/maps/<map_name>`` for the paper's query
     ``query``; returns ``(grid, result)``."""
-    from ..reported import queries
 
     grid = read_map(maps_dir() / map_name)
     start, goal = queries()[query]

@@ -9,7 +9,7 @@ from ...planning.astar import astar
 from ...planning.keypoints import improved_astar
 from ...planning.metrics import path_metrics
 from ...planning.obstacles import obstacle_rectangles, path_clearance, standardize_obstacles
-from ...plotting import plot_cells_path, plot_grid, planner_style
+from ...plotting import planner_style, plot_cells_path, plot_grid
 from ..registry import artefact
 
 __all__ = [

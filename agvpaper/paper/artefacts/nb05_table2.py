@@ -3,9 +3,12 @@ and on the reconstructed paper maps (:mod:`agvpaper.paper.reconstruct`)."""
 
 from __future__ import annotations
 
-from ...errors import InvalidQueryError
 from ...mapio import read_map
-from ...plotting import planner_style
+from ...planning.astar import DIRECTIONS, TIE_BREAKS, astar
+from ...planning.geometry import line_of_sight
+from ...planning.keypoints import select_key_points
+from ...planning.metrics import path_metrics
+from ...plotting import planner_style, plot_cells_path, plot_grid
 from ..locations import maps_dir, results_dir
 from ..reconstruct import (
     ALGORITHMS,
@@ -20,9 +23,13 @@ from ..reconstruct import (
     query_cells,
     reconstruct_paper_maps,
     reconstructed_map_path,
+    segment_multisets,
 )
 from ..registry import artefact, save_table
+from ..reported import conclusion_range, reported_value
+from ..shortest_paths import keypoint_range_of_shortest_paths, shortest_paths, turn_range_of_shortest_paths
 from ..variants import VARIANTS
+from .nb06_aco import planner_rows
 
 __all__ = [
     "CANONICAL_MAP",
@@ -39,7 +46,6 @@ __all__ = [
     "rerun_maps",
     "load_segments",
     "status",
-    "conclusion_range",
     "conclusion_vs_astar_frame",
     "child_orders_frame",
     "load_child_orders",
@@ -116,7 +122,6 @@ def claims_frame(canonical_map: str = CANONICAL_MAP, queries=QUERIES, variants=N
     from our numbers on each environment, beside the paper's. Arguments as :func:`plans`."""
     import pandas as pd
 
-    from ..reported import reported_value
 
     t2 = table2_frame(canonical_map, queries, variants)
     rows = []
@@ -142,7 +147,6 @@ def fig11_astar_vs_improved(canonical_map: str = CANONICAL_MAP, queries=QUERIES,
     planners' colours (:data:`agvpaper.plotting.PLANNER_STYLES`). Arguments as :func:`plans`."""
     import matplotlib.pyplot as plt
 
-    from ...plotting import plot_cells_path, plot_grid
 
     pl = plans(canonical_map, queries, variants)
     envs = list(dict.fromkeys(e for e, _ in pl))
@@ -179,7 +183,6 @@ def segments_frame():
     with the maps, written only by ``reproduce --rerun --only paper-reconstructed-maps``."""
     import pandas as pd
 
-    from ..reconstruct import segment_multisets
 
     targets = paper_targets(QUERIES)
     cells = query_cells()
@@ -212,7 +215,6 @@ def canonical_range_frame(canonical_map: str = CANONICAL_MAP, queries=QUERIES, v
     and whether they are attainable (~1 s). Arguments as :func:`plans`."""
     import pandas as pd
 
-    from ..shortest_paths import keypoint_range_of_shortest_paths, shortest_paths, turn_range_of_shortest_paths
 
     variants = VARIANTS if variants is None else variants
     canon = read_map(maps_dir() / f"{canonical_map}.txt", name=canonical_map)
@@ -269,9 +271,6 @@ def safe_test_frame(canonical_map: str = CANONICAL_MAP, queries=QUERIES, variant
     obstacles)."""
     import pandas as pd
 
-    from ...planning.geometry import line_of_sight
-    from ...planning.keypoints import select_key_points
-    from ...planning.metrics import path_metrics
 
     rows = []
     for (env, q), (stem, g, res) in plans(canonical_map, queries, variants).items():
@@ -286,20 +285,6 @@ def safe_test_frame(canonical_map: str = CANONICAL_MAP, queries=QUERIES, variant
     return pd.DataFrame(rows)
 
 
-
-def conclusion_range(algorithm: str, metric: str) -> tuple[float, float]:
-    """A range the paper's Sec. 5 states, e.g. ``("improved_vs_astar",
-    "length_reduction_pct_range")`` -> ``(2.0, 25.0)`` (from ``data/paper/reported.csv``)."""
-    from ..reported import reported
-
-    df = reported()
-    row = df[(df.table == "conclusion") & (df.algorithm == algorithm) & (df.metric == metric)]
-    if len(row) != 1:
-        raise InvalidQueryError(f"no single Sec. 5 range for {(algorithm, metric)} in data/paper/reported.csv")
-    lo, hi = (float(v) for v in row.value.iloc[0].split("-"))
-    return lo, hi
-
-
 def conclusion_vs_astar_frame(planners=None):
     """Sec. 5's "compared with the A-star algorithm, the path length ... is reduced by about
     2 %-25 %, the number of inflection points reduced by about 20 %-70 %" on every map and
@@ -308,7 +293,6 @@ def conclusion_vs_astar_frame(planners=None):
     in % of the A* value, the paper's range and whether ours lies in it."""
     import pandas as pd
 
-    from .nb06_aco import planner_rows
 
     planners = planner_rows() if planners is None else planners
     ranges = {m: conclusion_range("improved_vs_astar", f"{k}_reduction_pct_range")
@@ -342,8 +326,6 @@ def child_orders_frame(canonical_map: str = CANONICAL_MAP, queries=QUERIES, vari
 
     import pandas as pd
 
-    from ...planning.astar import DIRECTIONS, TIE_BREAKS, astar
-    from ...planning.metrics import path_metrics
 
     variants = VARIANTS if variants is None else variants
     grid = read_map(maps_dir() / f"{canonical_map}.txt", name=canonical_map)

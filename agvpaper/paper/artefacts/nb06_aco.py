@@ -33,14 +33,17 @@ from pathlib import Path
 
 import numpy as np
 
-from ...planning.aco import aco
 from ...errors import AgvPaperError
 from ...grid import GridMap, cell_centre
 from ...mapio import read_map
-from ..locations import maps_dir, results_dir
+from ...planning.aco import aco
+from ...planning.keypoints import improved_astar
 from ...plotting import planner_style, plot_cells_path, plot_grid, plot_path
-from ..reported import queries, reported_value
+from ..locations import maps_dir, results_dir
+from ..reconstruct import PLANS
 from ..registry import artefact, save_table
+from ..reported import conclusion_range, queries, reported, reported_value
+from ..variants import VARIANTS
 
 __all__ = [
     "SWEEP_SEEDS",
@@ -94,14 +97,9 @@ def map_queries(stem: str) -> tuple[str, ...]:
     """The queries run on a map: both on the canonical maps; on a reconstructed map the
     queries it was reconstructed for (``paper_reconstructed_q1`` -> ``("q1",)``)."""
     if stem.startswith("paper_reconstructed"):
-        try:
-            from ..reconstruct import PLANS
-
-            for plan in PLANS:
-                if plan.stem == stem:
-                    return tuple(plan.queries)
-        except ImportError:  # pragma: no cover - the reconstruction module is optional here
-            pass
+        for plan in PLANS:
+            if plan.stem == stem:
+                return tuple(plan.queries)
         served = tuple(q for q in queries() if stem.endswith("_" + q))
         if served:
             return served
@@ -110,9 +108,8 @@ def map_queries(stem: str) -> tuple[str, ...]:
 
 def planner_variants() -> dict[str, dict[str, dict]]:
     """``{variant: {query: options of improved_astar}}`` (see the module docstring)."""
-    from ..variants import VARIANTS
 
-    table2 = {q: dict(line_of_sight=v.line_of_sight, mode=v.mode, **v.astar_options()) for q, v in VARIANTS.items()}
+    table2 = {q: v.improved_options() for q, v in VARIANTS.items()}
     return {"table2": table2, "same-moves": {q: dict(SAME_MOVES, **KEYPOINT_OPTIONS) for q in queries()}}
 
 
@@ -227,7 +224,6 @@ def planner_rows(maps: dict[str, GridMap] | None = None):
     improved A*) and the A* options (``moves``)."""
     import pandas as pd
 
-    from ...planning.keypoints import improved_astar
 
     maps = comparison_maps() if maps is None else maps
     cells = queries()
@@ -255,7 +251,6 @@ def _paper(table, q, alg, metric):
 
 
 def _paper_kind(q, alg):
-    from ..reported import reported
 
     df = reported()
     kinds = df[(df.table == "table3") & (df["query"] == q) & (df.algorithm == alg)].kind.unique()
@@ -503,7 +498,6 @@ def conclusion_vs_aco_frame(runs=None, planners=None, variant: str = "table2"):
     seeds inside the paper's range, and the range."""
     import pandas as pd
 
-    from .nb05_table2 import conclusion_range
 
     runs = load_seed_sweep() if runs is None else runs
     planners = planner_rows() if planners is None else planners

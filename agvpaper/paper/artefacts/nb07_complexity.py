@@ -15,7 +15,9 @@ from ...plotting import planner_style
 from ..complexity import PAPER_NC, fit_loglog_slope, t_ant, t_astar, t_heap_astar, t_improved_astar
 from ..locations import results_dir
 from ..registry import artefact, save_table
+from ..reported import reported_value
 from ..sweep import SWEEP_DENSITIES, run_sweep, time_paper_queries
+from .nb06_aco import map_queries
 
 __all__ = [
     "ALGORITHM_LABELS",
@@ -183,8 +185,6 @@ def table4_frame(timings=None):
     """
     import pandas as pd
 
-    from ..reported import reported_value
-    from .nb06_aco import map_queries
 
     t = load_table4_timings() if timings is None else timings
     rows = []
@@ -337,7 +337,6 @@ def time_claims_frame(sweep=None, timings=None):
     """
     import pandas as pd
 
-    from ..reported import reported_value
 
     ov = overhead_frame(sweep)
     t4 = table4_frame(timings)
