@@ -5,7 +5,10 @@ Queries: on a Moving AI map an even sample of its scenario rows, bucketed by len
 same number from every length bucket, as far as the buckets allow); on a paper map the
 paper's queries and seeded random pairs of free cells. Planners: A*, the paper's improved A*
 with the paper's and with the safe line-of-sight test, Theta*, Lazy Theta*, the taut path and
-the optimum (:mod:`agvpaper.planning.anyangle`).
+the optimum (:mod:`agvpaper.planning.anyangle`); every grid search is 8-connected without
+corner cutting (the Moving AI convention). The queries of a map go through
+:func:`agvpaper.planning.batch.plan_many`, each query running every planner in turn, so that a
+change in the machine's load hits all planners alike.
 
 For every query and planner the sweep records length, excess over the optimum, turns, total
 turning angle and the time of the call; the result is cached in
@@ -172,16 +175,17 @@ def _points(planner: str, grid: GridMap, s, t):
     return any_angle_optimum(grid, s, t).points
 
 
-class _Timed:
-    """A ``plan_many`` planner: the points of ``planner`` and the seconds the call took."""
-
-    def __init__(self, planner: str):
-        self.planner = planner
+class _AllPlanners:
+    """A ``plan_many`` planner: every planner on one query, in turn (so that a change of the
+    machine's load hits all of them alike); ``{planner: (points, seconds)}``."""
 
     def __call__(self, grid, start, goal):
-        t0 = time.perf_counter()
-        pts = _points(self.planner, grid, start, goal)
-        return pts, time.perf_counter() - t0
+        out = {}
+        for p in PLANNERS:
+            t0 = time.perf_counter()
+            pts = _points(p, grid, start, goal)
+            out[p] = (pts, time.perf_counter() - t0)
+        return out
 
 
 def _row_metrics(grid: GridMap, pts) -> dict:
@@ -196,12 +200,12 @@ def run_map(bm: BenchmarkMap, *, workers: int = 1) -> list[dict]:
     qs = [(q[2], q[3]) for q in bm.queries]
     for p in PLANNERS:  # warm up: compile the kernels, build the visibility graph
         _points(p, bm.grid, *qs[0])
-    res = {p: plan_many(bm.grid, qs, planner=_Timed(p), workers=workers) for p in PLANNERS}
+    res = plan_many(bm.grid, qs, planner=_AllPlanners(), workers=workers)
     rows = []
     for k, (row, bucket, s, t, grid_opt) in enumerate(bm.queries):
-        opt = path_metrics(res["optimum"][k][0]).length
+        opt = path_metrics(res[k]["optimum"][0]).length
         for p in PLANNERS:
-            pts, sec = res[p][k]
+            pts, sec = res[k][p]
             d = dict(map=bm.name, family=bm.family, row=row, bucket=bucket, start_x=s[0], start_y=s[1],
                      goal_x=t[0], goal_y=t[1], grid_optimal=grid_opt, planner=p)
             d.update(_row_metrics(bm.grid, pts))

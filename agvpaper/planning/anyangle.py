@@ -1,0 +1,491 @@
+"""Corner paths and the exact any-angle optimum on an occupancy grid.
+
+Two path models are used in :mod:`agvpaper`:
+
+*Centre paths* (the paper's model)
+    Vertices at cell centres ``(x + 0.5, y + 0.5)``, every segment passing the chosen
+    line-of-sight test (:func:`agvpaper.planning.geometry.line_of_sight`).
+    :func:`agvpaper.planning.improved_astar` and :func:`agvpaper.planning.theta_star.theta_star`
+    make these.
+*Corner paths* (the any-angle literature's model)
+    Vertices at the start and goal centres and at obstacle corners (integer points). A segment
+    may touch an obstacle, but it never enters the interior of the obstacles (an open cell, the
+    open edge shared by two blocked cells, the outside of the map), and it never squeezes
+    through the single point shared by two diagonally touching obstacle cells. These are the
+    limits of paths that touch no obstacle. A vehicle of non-zero size keeps its distance by
+    planning on inflated obstacles (:func:`agvpaper.planning.obstacles.standardize_obstacles`
+    with a margin, or inflation by its radius), as robot planners do.
+
+Every centre path whose segments pass the ``"safe"`` test is a corner path, so the shortest
+corner path, :func:`any_angle_optimum`, is a lower bound for every planner of the package: the
+physical limit of path length on the map.
+
+How the optimum is computed
+---------------------------
+A shortest corner path bends only at *convex corners*: interior grid points with exactly one
+of their four cells blocked (the only points with a free angle above 180 degrees), and there
+its line is *tangent*: it does not run into the blocked cell when extended through the
+corner. :func:`visibility_graph` keeps exactly those edges between convex corners (a sparse,
+taut visibility graph in the sense of Oh and Leong), built once per map and cached (a few
+thousand corners on a 256x256 city map); a query connects its start and goal to the corners
+they see and runs A* with the Euclidean heuristic. We chose this over Anya (exact too, no
+preprocessing) because it is short, easy to check, and the benchmark maps have few corners;
+a lazy visibility graph would redo the same visibility tests in every query.
+
+All geometry is exact: points are handled in *doubled* integer coordinates (a corner ``(x, y)``
+becomes ``(2x, 2y)``, a centre ``(2x + 1, 2y + 1)``).
+
+Examples
+--------
+>>> from agvpaper import GridMap
+>>> g = GridMap.from_rectangles(5, 5, [(2, 1, 1, 3)])       # a wall x = 2, y = 1..3
+>>> r = any_angle_optimum(g, (0, 2), (4, 2))
+>>> r.points
+[(0.5, 2.5), (2.0, 1.0), (3.0, 1.0), (4.5, 2.5)]
+>>> round(r.length, 6)
+5.242641
+>>> corner_segment_clear(g, (0.5, 2.5), (2.0, 1.0)), corner_segment_clear(g, (0.5, 2.5), (4.5, 2.5))
+(True, False)
+"""
+
+from __future__ import annotations
+
+import heapq
+import math
+from dataclasses import dataclass
+from functools import lru_cache
+
+import numpy as np
+from ._jit import jit
+
+from ..errors import InvalidQueryError, NoPathError
+from ..grid import GridMap
+
+__all__ = ["AnyAngleResult", "VisibilityGraph", "any_angle_optimum", "corner_segment_clear", "convex_corners",
+           "visibility_graph", "corner_path_valid"]
+
+
+@dataclass(frozen=True)
+class AnyAngleResult:
+    """A path as points in paper units (what the any-angle planners return).
+
+    Attributes
+    ----------
+    points : list of (float, float)
+        Vertices from the start centre to the goal centre (corners are integers, centres end
+        in .5).
+    length : float
+        Euclidean length.
+    expanded : int
+        Search nodes expanded (0 when not applicable).
+    """
+
+    points: list[tuple[float, float]]
+    length: float
+    expanded: int = 0
+
+
+@dataclass(frozen=True)
+class VisibilityGraph:
+    """The taut visibility graph of a map's convex corners (see the module docstring).
+
+    ``corners`` is an ``(n, 2)`` int array of grid points, ``quadrant`` the ``(n, 2)`` signs
+    ``(qx, qy)`` of each corner's blocked cell (``-1``: the cell on the lower side), and
+    ``indptr``/``indices``/``weights`` the edges in CSR form (lengths in grid units).
+    """
+
+    corners: np.ndarray
+    quadrant: np.ndarray
+    indptr: np.ndarray
+    indices: np.ndarray
+    weights: np.ndarray
+
+    @property
+    def n_edges(self) -> int:
+        return int(self.indices.shape[0] // 2)
+
+
+# --------------------------------------------------------------------------------------------
+# compiled geometry (doubled integer coordinates)
+# --------------------------------------------------------------------------------------------
+@jit(inline="always")
+def _blk(blocked, i, j):
+    H, W = blocked.shape
+    if i < 0 or j < 0 or i >= W or j >= H:
+        return True
+    return blocked[j, i]
+
+
+@jit
+def _axis_clear(blocked, fixed, lo, hi, vertical):
+    """An axis-parallel segment at doubled coordinate ``fixed`` from ``lo`` to ``hi`` (lo < hi)."""
+    for i in range(lo // 2, (hi + 1) // 2):
+        if fixed % 2 == 1:
+            j = (fixed - 1) // 2
+            b = _blk(blocked, j, i) if vertical else _blk(blocked, i, j)
+        else:
+            j = fixed // 2
+            if vertical:
+                b = _blk(blocked, j - 1, i) and _blk(blocked, j, i)
+            else:
+                b = _blk(blocked, i, j - 1) and _blk(blocked, i, j)
+        if b:
+            return False
+    if fixed % 2 == 0:
+        j = fixed // 2
+        for k in range(lo // 2 + 1, (hi + 1) // 2):  # interior grid points 2k in (lo, hi)
+            if vertical:
+                sw, se, nw, ne = _blk(blocked, j - 1, k - 1), _blk(blocked, j, k - 1), _blk(blocked, j - 1, k), _blk(blocked, j, k)
+            else:
+                sw, se, nw, ne = _blk(blocked, k - 1, j - 1), _blk(blocked, k, j - 1), _blk(blocked, k - 1, j), _blk(blocked, k, j)
+            if (sw and ne) or (se and nw):
+                return False
+    return True
+
+
+@jit
+def _seg_clear(blocked, X0, Y0, X1, Y1):
+    """Whether the segment (X0, Y0)-(X1, Y1) (doubled coordinates) is a valid corner-path segment."""
+    if X0 == X1 and Y0 == Y1:
+        return True
+    if Y0 == Y1:
+        return _axis_clear(blocked, Y0, min(X0, X1), max(X0, X1), False)
+    if X0 == X1:
+        return _axis_clear(blocked, X0, min(Y0, Y1), max(Y0, Y1), True)
+    if X0 > X1:
+        X0, Y0, X1, Y1 = X1, Y1, X0, Y0
+    dx = X1 - X0
+    dy = Y1 - Y0
+    # column strips: the open segment over x in (xa, xb) has y in an open interval
+    for i in range(X0 // 2, (X1 + 1) // 2):
+        xa = max(2 * i, X0)
+        xb = min(2 * i + 2, X1)
+        na = Y0 * dx + dy * (xa - X0)
+        nb = Y0 * dx + dy * (xb - X0)
+        nmin = min(na, nb)
+        nmax = max(na, nb)
+        jlo = nmin // (2 * dx)
+        jhi = -((-nmax) // (2 * dx)) - 1
+        for j in range(jlo, jhi + 1):
+            if _blk(blocked, i, j):
+                return False
+    # grid points strictly inside the segment: no squeeze between diagonal obstacles
+    g = math.gcd(dx, abs(dy))
+    sx = dx // g
+    sy = dy // g
+    for k in range(1, g):
+        X = X0 + k * sx
+        Y = Y0 + k * sy
+        if X % 2 == 0 and Y % 2 == 0:
+            cx = X // 2
+            cy = Y // 2
+            if (_blk(blocked, cx - 1, cy - 1) and _blk(blocked, cx, cy)) or (
+                _blk(blocked, cx, cy - 1) and _blk(blocked, cx - 1, cy)
+            ):
+                return False
+    return True
+
+
+@jit(inline="always")
+def _tangent(qx, qy, dx, dy):
+    """The line through a corner in direction (dx, dy) does not enter its blocked quadrant."""
+    if dx == 0 or dy == 0:
+        return True
+    return (1 if dx > 0 else -1) * (1 if dy > 0 else -1) != qx * qy
+
+
+@jit
+def _build_edges(blocked, cx, cy, qx, qy):
+    n = cx.shape[0]
+    cap = 1024
+    eu = np.empty(cap, np.int64)
+    ev = np.empty(cap, np.int64)
+    m = 0
+    for u in range(n):
+        for v in range(u + 1, n):
+            dx = cx[v] - cx[u]
+            dy = cy[v] - cy[u]
+            if not _tangent(qx[u], qy[u], dx, dy) or not _tangent(qx[v], qy[v], dx, dy):
+                continue
+            if not _seg_clear(blocked, 2 * cx[u], 2 * cy[u], 2 * cx[v], 2 * cy[v]):
+                continue
+            if m == cap:
+                cap *= 2
+                eu2 = np.empty(cap, np.int64)
+                ev2 = np.empty(cap, np.int64)
+                eu2[:m] = eu[:m]
+                ev2[:m] = ev[:m]
+                eu, ev = eu2, ev2
+            eu[m] = u
+            ev[m] = v
+            m += 1
+    return eu[:m], ev[:m]
+
+
+@jit
+def _seen_from(blocked, cx, cy, qx, qy, X, Y):
+    """Corners visible from the doubled point (X, Y) with a tangent line at the corner."""
+    n = cx.shape[0]
+    out = np.zeros(n, np.bool_)
+    for v in range(n):
+        dx = 2 * cx[v] - X
+        dy = 2 * cy[v] - Y
+        if _tangent(qx[v], qy[v], dx, dy) and _seg_clear(blocked, X, Y, 2 * cx[v], 2 * cy[v]):
+            out[v] = True
+    return out
+
+
+@jit
+def _search(px, py, indptr, indices, weights, vis_s, vis_g, direct):
+    """A* on the corners (0..n-1), the start (n) and the goal (n + 1); px, py in grid units."""
+    n = indptr.shape[0] - 1
+    s = n
+    t = n + 1
+    gx = px[t]
+    gy = py[t]
+    dist = np.full(n + 2, np.inf)
+    parent = np.full(n + 2, -1, np.int64)
+    closed = np.zeros(n + 2, np.bool_)
+    dist[s] = 0.0
+    heap = [(math.hypot(px[s] - gx, py[s] - gy), 0, s)]
+    counter = 1
+    expanded = 0
+    while len(heap) > 0:
+        f, _, u = heapq.heappop(heap)
+        if closed[u]:
+            continue
+        closed[u] = True
+        expanded += 1
+        if u == t:
+            break
+        for k in range(-1, n if u == s else indptr[u + 1] - indptr[u]):
+            if u == s:
+                if k == -1:
+                    if not direct:
+                        continue
+                    v = t
+                elif vis_s[k]:
+                    v = k
+                else:
+                    continue
+            elif k == -1:
+                if not vis_g[u]:
+                    continue
+                v = t
+            else:
+                v = indices[indptr[u] + k]
+            if closed[v]:
+                continue
+            if u == s or v == t or k == -1:
+                w = math.hypot(px[v] - px[u], py[v] - py[u])
+            else:
+                w = weights[indptr[u] + k]
+            nd = dist[u] + w
+            if nd < dist[v] - 1e-12:
+                dist[v] = nd
+                parent[v] = u
+                heapq.heappush(heap, (nd + math.hypot(px[v] - gx, py[v] - gy), counter, v))
+                counter += 1
+    return dist[t], parent, expanded
+
+
+# --------------------------------------------------------------------------------------------
+# public functions
+# --------------------------------------------------------------------------------------------
+def _check_grid(grid):
+    if not isinstance(grid, GridMap):
+        raise InvalidQueryError(f"grid must be a GridMap, got {type(grid).__name__}")
+
+
+def _doubled(grid: GridMap, point, name: str) -> tuple[int, int]:
+    try:
+        x, y = (float(v) for v in point)
+    except (TypeError, ValueError):
+        raise InvalidQueryError(f"{name} {point!r} is not an (x, y) pair of numbers") from None
+    X, Y = 2 * x, 2 * y
+    if not (math.isfinite(X) and math.isfinite(Y)) or X != int(X) or Y != int(Y):
+        raise InvalidQueryError(f"{name} {point!r} is not a grid corner or cell centre (coordinates must be multiples of 0.5)")
+    if not (0 <= X <= 2 * grid.width and 0 <= Y <= 2 * grid.height):
+        raise InvalidQueryError(f"{name} {point!r} is off the map [0, {grid.width}] x [0, {grid.height}]")
+    return int(X), int(Y)
+
+
+def corner_segment_clear(grid: GridMap, p, q) -> bool:
+    """Whether the segment ``pq`` is a valid corner-path segment (see the module docstring).
+
+    Parameters
+    ----------
+    grid : GridMap
+    p, q : (x, y)
+        Points in paper units whose coordinates are multiples of 0.5 (grid corners, cell
+        centres, edge midpoints), inside the map's rectangle.
+
+    Returns
+    -------
+    bool
+        False if the segment enters an obstacle's interior (an open cell, the open edge
+        between two blocked cells, the outside of the map) or passes through the shared corner
+        of two diagonally touching obstacles; True otherwise (touching is allowed).
+
+    Raises
+    ------
+    InvalidQueryError
+        If ``grid`` is not a GridMap or a point is not a multiple of 0.5 inside the map.
+
+    Examples
+    --------
+    >>> from agvpaper import GridMap
+    >>> g = GridMap([[0, 1, 0],
+    ...              [1, 0, 0],
+    ...              [0, 0, 0]])       # (1, 0) and (0, 1) touch at the point (1, 1)
+    >>> corner_segment_clear(g, (0.5, 0.5), (2.5, 2.5))    # squeezes through (1, 1)
+    False
+    >>> corner_segment_clear(g, (1.5, 1.5), (2.5, 0.5))    # touches the corner (2, 1) of (1, 0)
+    True
+    """
+    _check_grid(grid)
+    X0, Y0 = _doubled(grid, p, "p")
+    X1, Y1 = _doubled(grid, q, "q")
+    return bool(_seg_clear(grid.blocked, X0, Y0, X1, Y1))
+
+
+def corner_path_valid(grid: GridMap, points) -> bool:
+    """Whether every segment of a polyline (paper units, multiples of 0.5) is corner-clear.
+
+    >>> from agvpaper import GridMap
+    >>> corner_path_valid(GridMap.empty(3, 3), [(0.5, 0.5), (3, 3)])
+    True
+    """
+    pts = list(points)
+    return all(corner_segment_clear(grid, a, b) for a, b in zip(pts[:-1], pts[1:]))
+
+
+def convex_corners(grid: GridMap) -> tuple[np.ndarray, np.ndarray]:
+    """The convex obstacle corners: interior grid points with exactly one blocked cell around.
+
+    Returns ``(corners, quadrant)``: ``(n, 2)`` int arrays of the points ``(x, y)`` (ordered by
+    y then x) and of the signs ``(qx, qy)`` locating the blocked cell (``qx = -1`` when it is
+    cell ``x - 1``, ``+1`` when it is cell ``x``; the same for y).
+
+    Examples
+    --------
+    >>> from agvpaper import GridMap
+    >>> c, q = convex_corners(GridMap.from_rectangles(3, 3, [(1, 1, 1, 1)]))
+    >>> c.tolist(), q.tolist()
+    ([[1, 1], [2, 1], [1, 2], [2, 2]], [[1, 1], [-1, 1], [1, -1], [-1, -1]])
+    """
+    _check_grid(grid)
+    b = np.pad(grid.blocked, 1, constant_values=True)
+    sw, se, nw, ne = b[:-1, :-1], b[:-1, 1:], b[1:, :-1], b[1:, 1:]  # around point (x, y) = [y, x]
+    count = sw.astype(np.int8) + se + nw + ne
+    inner = np.zeros_like(count, dtype=bool)
+    inner[1:-1, 1:-1] = True
+    ys, xs = np.nonzero((count == 1) & inner)
+    qx = np.where(se[ys, xs] | ne[ys, xs], 1, -1)
+    qy = np.where(nw[ys, xs] | ne[ys, xs], 1, -1)
+    return (np.stack([xs, ys], axis=1).astype(np.int64).reshape(-1, 2),
+            np.stack([qx, qy], axis=1).astype(np.int64).reshape(-1, 2))
+
+
+@lru_cache(maxsize=16)
+def visibility_graph(grid: GridMap) -> VisibilityGraph:
+    """The taut visibility graph of ``grid``'s convex corners (cached per map).
+
+    Edge ``(u, v)`` is kept when the segment is corner-clear and its line is tangent at both
+    corners (does not run into the corner's blocked cell); a shortest corner path uses only
+    such edges.
+
+    Examples
+    --------
+    >>> from agvpaper import GridMap
+    >>> vg = visibility_graph(GridMap.from_rectangles(3, 3, [(1, 1, 1, 1)]))
+    >>> len(vg.corners), vg.n_edges       # the four corners of one block, joined along its sides
+    (4, 4)
+    """
+    _check_grid(grid)
+    corners, quad = convex_corners(grid)
+    cx, cy = np.ascontiguousarray(corners[:, 0]), np.ascontiguousarray(corners[:, 1])
+    qx, qy = np.ascontiguousarray(quad[:, 0]), np.ascontiguousarray(quad[:, 1])
+    eu, ev = _build_edges(grid.blocked, cx, cy, qx, qy)
+    src = np.concatenate([eu, ev])
+    dst = np.concatenate([ev, eu])
+    order = np.lexsort((dst, src))
+    src, dst = src[order], dst[order]
+    indptr = np.zeros(len(corners) + 1, np.int64)
+    np.add.at(indptr, src + 1, 1)
+    indptr = np.cumsum(indptr)
+    w = np.hypot(cx[dst] - cx[src], cy[dst] - cy[src]).astype(float)
+    return VisibilityGraph(corners, quad, indptr, dst.astype(np.int64), w)
+
+
+def any_angle_optimum(grid: GridMap, start, goal) -> AnyAngleResult:
+    """The shortest corner path between the centres of two cells: the any-angle optimum.
+
+    Parameters
+    ----------
+    grid : GridMap
+    start, goal : (x, y)
+        Free cells; the path joins their centres.
+
+    Returns
+    -------
+    AnyAngleResult
+        ``points`` (the start centre, convex obstacle corners, the goal centre), ``length``,
+        ``expanded`` (nodes of the visibility-graph A*).
+
+    Raises
+    ------
+    InvalidQueryError
+        If ``grid`` is not a GridMap, or a cell is off the map or blocked.
+    NoPathError
+        If no corner path joins them (the goal lies in another component).
+
+    Notes
+    -----
+    Exact (see the module docstring): a lower bound for the length of every path of the
+    package whose segments pass the ``"safe"`` line-of-sight test. The visibility graph is
+    built on the first query of a map (quadratic in the number of convex corners) and cached.
+
+    Examples
+    --------
+    >>> from agvpaper import GridMap
+    >>> g = GridMap([[0, 0, 0],
+    ...              [0, 1, 0],
+    ...              [0, 0, 0]])
+    >>> r = any_angle_optimum(g, (0, 0), (2, 2))
+    >>> r.points, round(r.length, 6)
+    ([(0.5, 0.5), (2.0, 1.0), (2.5, 2.5)], 3.162278)
+
+    References
+    ----------
+    .. [1] T. Lozano-Perez, M. A. Wesley, "An algorithm for planning collision-free paths
+       among polyhedral obstacles", CACM 22(10), 1979.
+    .. [2] S. Oh, H. W. Leong, "Strict Theta*: shorter motion path planning using taut
+       paths", ICAPS 2016 (taut edges); D. Harabor et al., "Optimal any-angle pathfinding in
+       practice", JAIR 56, 2016 (Anya).
+    """
+    _check_grid(grid)
+    s = grid.check_free_cell(start, "start")
+    t = grid.check_free_cell(goal, "goal")
+    if s == t:
+        return AnyAngleResult([(s[0] + 0.5, s[1] + 0.5)], 0.0, 0)
+    vg = visibility_graph(grid)
+    b = grid.blocked
+    cx, cy = np.ascontiguousarray(vg.corners[:, 0]), np.ascontiguousarray(vg.corners[:, 1])
+    qx, qy = np.ascontiguousarray(vg.quadrant[:, 0]), np.ascontiguousarray(vg.quadrant[:, 1])
+    S, T = (2 * s[0] + 1, 2 * s[1] + 1), (2 * t[0] + 1, 2 * t[1] + 1)
+    direct = bool(_seg_clear(b, S[0], S[1], T[0], T[1]))
+    vis_s = _seen_from(b, cx, cy, qx, qy, S[0], S[1]) if not direct else np.zeros(len(cx), np.bool_)
+    vis_g = _seen_from(b, cx, cy, qx, qy, T[0], T[1]) if not direct else np.zeros(len(cx), np.bool_)
+    px = np.concatenate([cx, [s[0] + 0.5, t[0] + 0.5]]).astype(float)
+    py = np.concatenate([cy, [s[1] + 0.5, t[1] + 0.5]]).astype(float)
+    length, parent, expanded = _search(px, py, vg.indptr, vg.indices, vg.weights, vis_s, vis_g, direct)
+    if not math.isfinite(length):
+        raise NoPathError(f"no corner path from start {s} to goal {t}: the goal is not reachable")
+    n = len(cx)
+    ids = [n + 1]
+    while parent[ids[-1]] >= 0:
+        ids.append(int(parent[ids[-1]]))
+    ids.reverse()
+    points = [(float(px[i]), float(py[i])) for i in ids]
+    return AnyAngleResult(points, float(length), int(expanded))
