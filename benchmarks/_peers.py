@@ -379,3 +379,117 @@ def summarize(rows, *, ours_name: str):
         max_excess_pct=("excess_pct", "max"),
     ).reset_index()
     return out, df
+
+
+# --- short queries, the key-point pass on a staircase, batch throughput ----------------------
+
+
+def time_calls(solve: Solve, q: Query, *, batches: int = 5, budget_s: float = 0.05):
+    """Median over ``batches`` of the mean wall time (s) of one call, each batch as many calls
+    as fit ``budget_s`` (for calls too short for a single clock reading); first call warms up."""
+    t0 = time.perf_counter()
+    path = solve(q.start, q.goal)
+    first = max(time.perf_counter() - t0, 1e-7)
+    n = int(max(1, min(2000, budget_s // first)))
+    means = []
+    for _ in range(batches):
+        t0 = time.perf_counter()
+        for _ in range(n):
+            solve(q.start, q.goal)
+        means.append((time.perf_counter() - t0) / n)
+    return statistics.median(means), path
+
+
+def short_queries(grid: GridMap, k: int = 5, seed: int = 0) -> list[Query]:
+    """``k`` seeded queries from a free cell to a free 8-neighbour reachable without corner cutting."""
+    rng = np.random.default_rng(seed)
+    ys, xs = np.nonzero(~grid.blocked)
+    out = []
+    while len(out) < k:
+        i = int(rng.integers(len(xs)))
+        x, y = int(xs[i]), int(ys[i])
+        for dx, dy in MOVES:
+            u, v = x + dx, y + dy
+            if 0 <= u < grid.width and 0 <= v < grid.height and not grid.blocked[v, u] \
+                    and not grid.blocked[y, u] and not grid.blocked[v, x]:
+                out.append(Query((x, y), (u, v)))
+                break
+    return out
+
+
+def run_short(grids: dict[str, GridMap], planners: dict[str, Callable], *, skip=lambda name, g: False, progress=print):
+    """Median µs per 2-cell query for each map and planner (``skip(name, grid)``: leave out)."""
+    rows = []
+    for mname, g in grids.items():
+        qs = short_queries(g)
+        for name, make in planners.items():
+            if skip(name, g):
+                continue
+            solve = make(g)
+            ts = [time_calls(solve, q)[0] for q in qs]
+            rows.append(dict(map=mname, size=f"{g.width}x{g.height}", library=name, us=1e6 * statistics.median(ts)))
+        if progress:
+            progress(f"  short queries: {mname} done")
+    return rows
+
+
+def staircase(n: int):
+    """The 4-connected corner-to-corner query on an open n x n map: A* returns a staircase path."""
+    g = GridMap.empty(n, n)
+    return g, Query((0, 0), (n - 1, n - 1))
+
+
+def long_queries(bench: Bench, n: int, min_manhattan: int, seed: int = 1) -> list[Query]:
+    """``n`` seeded queries between connected free cells at least ``min_manhattan`` apart."""
+    from scipy import ndimage
+
+    g = bench.grid
+    labels, _ = ndimage.label(~g.blocked)
+    s0 = bench.queries[0].start
+    ys, xs = np.nonzero(labels == labels[s0[1], s0[0]])
+    rng = np.random.default_rng(seed)
+    out = []
+    while len(out) < n:
+        i, j = rng.integers(len(xs), size=2)
+        if abs(int(xs[i]) - int(xs[j])) + abs(int(ys[i]) - int(ys[j])) >= min_manhattan:
+            out.append(Query((int(xs[i]), int(ys[i])), (int(xs[j]), int(ys[j]))))
+    return out
+
+
+def throughput(grid: GridMap, queries: list[Query], planners: dict[str, Callable], *, repeats: int = 3, progress=print):
+    """Wall time (s) of planning all ``queries`` one by one with each planner (best of ``repeats``,
+    after one warm-up query), and, for ours, with ``plan_many`` (every core, and 2 workers)."""
+    from agvpaper.planning.batch import plan_many
+
+    pairs = [(q.start, q.goal) for q in queries]
+    out = {}
+    for name, make in planners.items():
+        solve = make(grid)
+        solve(*pairs[0])
+        reps = repeats if name.startswith("agvpaper") or name.startswith("tcod") or name.startswith("pyastar") else 1
+        best = math.inf
+        for _ in range(reps):
+            t0 = time.perf_counter()
+            for s, t in pairs:
+                solve(s, t)
+            best = min(best, time.perf_counter() - t0)
+        out[name] = best
+        if progress:
+            progress(f"  throughput: {name} {best:.2f} s")
+    serial = [astar(grid, s, t) for s, t in pairs]
+    for label, workers in (("agvpaper plan_many(workers=2)", 2), ("agvpaper plan_many(workers=None)", None)):
+        plan_many(grid, pairs[:4], workers=workers)
+        best = math.inf
+        for _ in range(repeats):
+            t0 = time.perf_counter()
+            res = plan_many(grid, pairs, workers=workers)
+            best = min(best, time.perf_counter() - t0)
+        assert res == serial, "plan_many differs from one-by-one astar"
+        out[label] = best
+    return out
+
+
+def _default_workers() -> int:
+    from agvpaper.planning.batch import _default_workers as dw
+
+    return dw()

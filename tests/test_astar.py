@@ -6,10 +6,10 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.sparse.csgraph import dijkstra
 
-from agvpaper import GridMap, InvalidQueryError, NoPathError, astar, path_metrics, read_movingai_map, read_movingai_scenarios
+from agvpaper import GridMap, InvalidQueryError, NoPathError, SearchEvent, astar, path_metrics, read_movingai_map, read_movingai_scenarios
 from agvpaper.paper.locations import movingai_dir
 
-from ._grids import grid_graph, grid_queries
+from ._grids import grid_graph, grid_queries, grids
 
 SQ2 = math.sqrt(2)
 
@@ -226,3 +226,126 @@ def test_directions_permutation_changes_only_the_choice_among_equal_paths():
 def test_bad_directions(directions, connectivity):
     with pytest.raises(InvalidQueryError, match="directions"):
         astar(GridMap.empty(3, 3), (0, 0), (2, 2), connectivity=connectivity, directions=directions)
+
+
+# ----------------------------------------------------------------------------------------------
+# strict options; per-map buffers reused across queries; traces that grow as needed
+# ----------------------------------------------------------------------------------------------
+@pytest.mark.parametrize(
+    "kwargs, fragment",
+    [
+        (dict(heuristic=["euclidean"]), r"unknown heuristic \['euclidean'\]"),
+        (dict(tie_break=None), "unknown tie_break None"),
+        (dict(corner_cutting="no"), "corner_cutting must be True or False, got 'no'"),
+        (dict(corner_cutting=1), "corner_cutting must be True or False, got 1"),
+        (dict(trace="yes"), "trace must be True or False, got 'yes'"),
+        (dict(connectivity=8.0), r"connectivity must be 4 or 8 \(an int\), got 8.0"),
+        (dict(connectivity="8"), "connectivity must be 4 or 8"),
+        (dict(connectivity=np.bool_(True)), "connectivity must be 4 or 8"),
+    ],
+)
+def test_options_must_have_the_documented_types(kwargs, fragment):
+    with pytest.raises(InvalidQueryError, match=fragment):
+        astar(GridMap.empty(3, 3), (0, 0), (2, 2), **kwargs)
+
+
+def test_numpy_bools_and_ints_are_accepted():
+    g = GridMap.empty(4, 4)
+    r = astar(g, (0, 0), (3, 3), corner_cutting=np.bool_(True), trace=np.bool_(False), connectivity=np.int64(8))
+    assert r == astar(g, (0, 0), (3, 3), corner_cutting=True)
+
+
+def test_unknown_keyword_is_a_type_error():
+    with pytest.raises(TypeError):
+        astar(GridMap.empty(3, 3), (0, 0), (2, 2), heuristics="zero")
+
+
+def _fresh(g: GridMap) -> GridMap:
+    """An equal map that shares no cached search buffers with ``g``."""
+    return GridMap(g.blocked.copy(), y_up=g.y_up)
+
+
+@st.composite
+def _grid_and_queries(draw):
+    g = draw(grids(min_size=2, max_size=12))
+    if not g.free_cells():
+        g = GridMap(np.zeros_like(g.blocked))
+    cells = st.sampled_from(g.free_cells())
+    return g, draw(st.lists(st.tuples(cells, cells), min_size=1, max_size=6))
+
+
+@settings(max_examples=40, deadline=None)
+@given(_grid_and_queries())
+def test_reused_buffers_give_the_results_of_a_fresh_search(gq):
+    # Queries in a row on one map reuse its buffers (stale stamps, g and parents of the
+    # earlier queries, a NoPathError in between); each result must be that of the same query
+    # on a map never searched before, trace included.
+    g, queries = gq
+    for (s, t), conn in zip(queries, [8, 4] * len(queries)):
+        try:
+            got = astar(g, s, t, connectivity=conn, trace=True)
+        except NoPathError as exc:
+            with pytest.raises(NoPathError) as ref:
+                astar(_fresh(g), s, t, connectivity=conn, trace=True)
+            assert str(exc) == str(ref.value)
+            continue
+        assert got == astar(_fresh(g), s, t, connectivity=conn, trace=True)
+
+
+def test_trace_grows_beyond_its_first_buffer():
+    # an open 60x60 map closes 3600 cells and opens as many: several doublings of the buffer
+    g = GridMap.empty(60, 60)
+    r = astar(g, (0, 0), (59, 59), heuristic="zero", trace=True)
+    closes = [e for e in r.events if e.kind == "close"]
+    opens = [e for e in r.events if e.kind != "close"]
+    assert len(closes) == r.expanded == 3600
+    assert len(opens) == r.pushes
+    assert r.events[0] == SearchEvent("open", (0, 0), None, 0.0, 0.0)
+    assert closes[-1].cell == (59, 59) and closes[-1].g == pytest.approx(59 * SQ2)
+
+
+def test_buffers_are_per_thread_and_results_equal_serial():
+    import threading
+
+    g = GridMap((np.random.default_rng(3).random((40, 40)) < 0.2))
+    rng = np.random.default_rng(4)
+    free = [c for c in g.free_cells()]
+    qs = [(free[i], free[j]) for i, j in rng.integers(len(free), size=(60, 2))]
+
+    def run(q):
+        try:
+            return astar(g, *q)
+        except NoPathError as exc:
+            return str(exc)
+
+    serial = [run(q) for q in qs]
+    out = [None] * len(qs)
+
+    def worker(k):
+        for i in range(k, len(qs), 3):
+            out[i] = run(qs[i])
+
+    threads = [threading.Thread(target=worker, args=(k,)) for k in range(3)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert out == serial
+
+
+def test_short_queries_on_a_big_map_allocate_nothing_per_cell():
+    # After the first query has allocated the map's buffers, a traced 2-cell query allocates a
+    # few kB, not the 10 events per cell (hundreds of MB here) reserved before the trace grew.
+    import tracemalloc
+
+    g = GridMap.empty(2048, 2048)
+    astar(g, (0, 0), (1, 1))
+    tracemalloc.start()
+    try:
+        r = astar(g, (1000, 1000), (1001, 1000), trace=True)
+        astar(g, (5, 7), (6, 8))
+        _, peak = tracemalloc.get_traced_memory()
+    finally:
+        tracemalloc.stop()
+    assert r.path == [(1000, 1000), (1001, 1000)] and r.expanded == 2
+    assert peak < 1_000_000

@@ -354,3 +354,30 @@ def test_safe_minus_paper_is_explained_by_corners(gs):
     extra = set(blocking_cells(g, a, c, "safe")) - set(blocking_cells(g, a, c, "paper"))
     at_corners = {cell for _, cells in obstacle_corners_on_segment(g, a, c) for cell in cells}
     assert extra <= at_corners
+
+
+@given(grid_and_segment())
+def test_line_of_sight_walk_visits_exactly_the_supercover(gs):
+    # One obstacle at a time: "safe" is blocked exactly when the obstacle is in the sampled
+    # supercover, so the compiled walk neither misses a cell nor stops short of the end.
+    g, a, c = gs
+    cover = _supercover_by_sampling(a, c, g.width, g.height)
+    for y in range(g.height):
+        for x in range(g.width):
+            if (x, y) in (a, c):
+                continue
+            blocked = np.zeros((g.height, g.width), dtype=bool)
+            blocked[y, x] = True
+            one = GridMap(blocked)
+            assert line_of_sight(one, a, c, "safe") == ((x, y) not in cover)
+            assert line_of_sight(one, c, a, "safe") == ((x, y) not in cover)
+
+
+def test_line_of_sight_on_a_long_segment_checks_the_far_end():
+    # (0.5, 0.5) -> (4999.5, 6.5) is in row 6 from x = 4582.9 on (y = 6 there), so it crosses
+    # obstacle (4990, 6) near its end, and misses (4990, 5), which it left before x = 4583
+    g = GridMap.from_rectangles(5000, 7, [(4990, 6, 1, 1)])
+    assert not line_of_sight(g, (0, 0), (4999, 6), "safe")
+    assert not line_of_sight(g, (0, 0), (4999, 6), "paper")
+    assert line_of_sight(g, (0, 0), (4999, 0), "safe")
+    assert line_of_sight(GridMap.from_rectangles(5000, 7, [(4990, 5, 1, 1)]), (0, 0), (4999, 6), "safe")

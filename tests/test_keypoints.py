@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import assume, given
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from agvpaper import GridMap, InvalidQueryError, NoPathError, astar, path_metrics
@@ -243,3 +243,80 @@ def test_trace_replays_to_the_result(q):
             if s.action != "blocked":
                 current.remove(s.p_i1)
         assert current == select_key_points(g, path, line_of_sight="paper", mode=mode)
+
+
+# ----------------------------------------------------------------------------------------------
+# the compiled improved_astar equals A* + select_key_points + path_metrics; strict options
+# ----------------------------------------------------------------------------------------------
+@settings(max_examples=150, deadline=None)
+@given(queries(), st.sampled_from(["safe", "paper"]), st.sampled_from(["complete", "paper"]))
+def test_improved_astar_is_astar_then_select_key_points(q, los, mode):
+    g, path, cc = q
+    conn = 8 if any(abs(a[0] - b[0]) + abs(a[1] - b[1]) == 2 for a, b in zip(path, path[1:])) else 4
+    r = improved_astar(g, path[0], path[-1], corner_cutting=cc, connectivity=conn, line_of_sight=los, mode=mode)
+    a = astar(g, path[0], path[-1], corner_cutting=cc, connectivity=conn)
+    assert r.astar == a and r.astar_path == a.path
+    assert r.key_points == select_key_points(g, a.path, line_of_sight=los, mode=mode)
+    assert r.astar_metrics == path_metrics(a.path)  # exactly: the same float length
+    assert r.metrics == path_metrics(r.key_points)
+
+
+def test_improved_astar_metrics_on_long_paths_equal_path_metrics():
+    # long paths: numpy's pairwise summation of the segment lengths, reproduced exactly
+    g = GridMap((np.random.default_rng(0).random((120, 120)) < 0.25))
+    free = g.free_cells()
+    rng = np.random.default_rng(1)
+    n = 0
+    for i, j in rng.integers(len(free), size=(30, 2)):
+        try:
+            r = improved_astar(g, free[i], free[j], line_of_sight="paper")
+        except NoPathError:
+            continue
+        n += 1
+        assert r.astar_metrics == path_metrics(r.astar_path)
+        assert r.metrics == path_metrics(r.key_points)
+    assert n > 10
+
+
+@pytest.mark.parametrize(
+    "kwargs, match",
+    [
+        (dict(line_of_sight=["safe"]), r"unknown line_of_sight \['safe'\]"),
+        (dict(line_of_sight=None), "unknown line_of_sight None"),
+        (dict(mode=1), "unknown mode 1"),
+        (dict(mode=("paper",)), "unknown mode"),
+        (dict(corner_cutting="no"), "corner_cutting must be True or False"),
+        (dict(trace="yes"), "trace must be True or False"),
+        (dict(connectivity=8.0), "connectivity must be 4 or 8"),
+        (dict(heuristic=["euclidean"]), "unknown heuristic"),
+    ],
+)
+def test_improved_astar_options_are_strict(kwargs, match):
+    with pytest.raises(InvalidQueryError, match=match):
+        improved_astar(GRAZE, (0, 0), (3, 2), **kwargs)
+
+
+@pytest.mark.parametrize("kwargs", [dict(line_of_sight=["safe"]), dict(mode=["paper"]), dict(mode=0)])
+def test_select_key_points_options_are_strict(kwargs):
+    with pytest.raises(InvalidQueryError, match="line_of_sight|mode"):
+        select_key_points(GRAZE, GRAZE_PATH, **kwargs)
+    with pytest.raises(InvalidQueryError, match="line_of_sight|mode"):
+        key_point_trace(GRAZE, GRAZE_PATH, **kwargs)
+
+
+def test_key_points_of_a_long_staircase():
+    # a 4-connected staircase on an open map: every test segment crosses most of the map, and
+    # the line-of-sight walk visits only the cells along it; all points but the ends go
+    g = GridMap.empty(300, 300)
+    path = [(k // 2 + k % 2, k // 2) for k in range(599)]
+    assert select_key_points(g, path) == [(0, 0), (299, 299)]
+    assert improved_astar(g, (0, 0), (299, 299), connectivity=4).key_points == [(0, 0), (299, 299)]
+
+
+@pytest.mark.parametrize("n", [0, 1, 7, 8, 9, 127, 128, 129, 136, 255, 256, 257, 1000, 4095, 70001])
+def test_compiled_length_sum_is_numpys(n):
+    from agvpaper.planning.keypoints import _pairwise_sum
+
+    rng = np.random.default_rng(n)
+    for a in (rng.random(n) * 1e6, np.where(rng.random(n) < 0.5, 1.0, math.sqrt(2.0))):
+        assert _pairwise_sum(a) == float(a.sum())

@@ -10,10 +10,22 @@ order in which nodes leave it is the same, the cost per node is ``O(log n)`` ins
 
 Moves cost 1 (straight) and ``sqrt(2)`` (diagonal) in grid units, so the path length is the
 sum of the Euclidean distances between consecutive cell centres.
+
+Cost and concurrency: the search runs in a compiled kernel
+(:mod:`agvpaper.planning._astar_kernel`) whose per-cell buffers are allocated once per map and
+thread and reused with generation stamps, so a query costs in proportion to the cells it
+reaches, not to the map (they are freed with the map, or with the thread). The kernel releases
+the GIL, so threads plan in parallel (:func:`agvpaper.planning.batch.plan_many`), and it runs
+in bounded chunks: Ctrl-C raises ``KeyboardInterrupt`` within milliseconds even in a long search.
+Compiled code is cached on disk where a location is writable (the package's ``__pycache__``,
+``NUMBA_CACHE_DIR`` or the user's cache directory); where none is, the kernels are compiled
+in each process instead, silently (see :mod:`agvpaper.planning._jit`).
 """
 
 from __future__ import annotations
 
+import threading
+import weakref
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -30,6 +42,10 @@ DIRECTIONS: tuple[tuple[int, int], ...] = ((1, 0), (0, 1), (-1, 0), (0, -1), (1,
 HEURISTICS = {"euclidean": _k.H_EUCLIDEAN, "octile": _k.H_OCTILE, "manhattan": _k.H_MANHATTAN, "zero": _k.H_ZERO}
 TIE_BREAKS = {"fifo": _k.T_FIFO, "lifo": _k.T_LIFO, "min-h": _k.T_MIN_H}
 _EVENT_NAMES = {_k.EV_CLOSE: "close", _k.EV_OPEN: "open", _k.EV_UPDATE: "update", _k.EV_REOPEN: "reopen"}
+_DEFAULT_MOVES = {
+    c: (np.array([d[0] for d in DIRECTIONS[:c]], dtype=np.int64), np.array([d[1] for d in DIRECTIONS[:c]], dtype=np.int64))
+    for c in (4, 8)
+}
 
 
 @dataclass(frozen=True)
@@ -122,14 +138,132 @@ def _check_directions(connectivity: int, directions) -> tuple[np.ndarray, np.nda
     return (np.array([d[0] for d in order], dtype=np.int64), np.array([d[1] for d in order], dtype=np.int64))
 
 
+def check_bool(value, name: str) -> bool:
+    """``value`` as a bool if it is a ``bool`` or a numpy bool, else InvalidQueryError naming ``name``."""
+    if not isinstance(value, (bool, np.bool_)):
+        raise InvalidQueryError(f"{name} must be True or False, got {value!r}")
+    return bool(value)
+
+
+def _check_choice(value, name: str, choices) -> str:
+    if not isinstance(value, str) or value not in choices:
+        raise InvalidQueryError(f"unknown {name} {value!r}; choose one of {', '.join(repr(c) for c in choices)}")
+    return value
+
+
 def _check_options(connectivity, heuristic, tie_break) -> tuple[int, int, int]:
-    if isinstance(connectivity, bool) or connectivity not in (4, 8):
-        raise InvalidQueryError(f"connectivity must be 4 or 8, got {connectivity!r}")
-    if heuristic not in HEURISTICS:
-        raise InvalidQueryError(f"unknown heuristic {heuristic!r}; choose one of {', '.join(HEURISTICS)}")
-    if tie_break not in TIE_BREAKS:
-        raise InvalidQueryError(f"unknown tie_break {tie_break!r}; choose one of {', '.join(TIE_BREAKS)}")
+    if isinstance(connectivity, (bool, np.bool_)) or not isinstance(connectivity, (int, np.integer)) \
+            or connectivity not in (4, 8):
+        raise InvalidQueryError(f"connectivity must be 4 or 8 (an int), got {connectivity!r}")
+    _check_choice(heuristic, "heuristic", HEURISTICS)
+    _check_choice(tie_break, "tie_break", TIE_BREAKS)
     return int(connectivity), HEURISTICS[heuristic], TIE_BREAKS[tie_break]
+
+
+def check_astar_options(*, connectivity: int = 8, corner_cutting: bool = False, heuristic: str = "euclidean",
+                        tie_break: str = "fifo", directions=None, trace: bool = False) -> None:
+    """Validate the keyword options of :func:`astar` without searching (InvalidQueryError if bad)."""
+    conn, _, _ = _check_options(connectivity, heuristic, tie_break)
+    check_bool(corner_cutting, "corner_cutting")
+    check_bool(trace, "trace")
+    _check_directions(conn, directions)
+
+
+class _Buffers:
+    """Per-map, per-thread search buffers (see :mod:`agvpaper.planning._astar_kernel`)."""
+
+    __slots__ = ("stamp", "g", "parent", "gen", "hk", "hg", "ei", "ef", "st")
+
+    def __init__(self, n: int):
+        self.stamp = np.zeros(n, dtype=np.int64)
+        self.g = np.empty(n, dtype=np.float64)
+        self.parent = np.empty(n, dtype=np.int32 if n < 2**31 - 1 else np.int64)
+        self.gen = 0
+        self.hk = np.empty((4, 1024), dtype=np.int64)
+        self.hg = np.empty(1024, dtype=np.float64)
+        self.ei = np.empty((3, 0), dtype=np.int64)
+        self.ef = np.empty((2, 0), dtype=np.float64)
+        self.st = np.zeros(_k.N_STATE, dtype=np.int64)
+
+    def grow_heap(self):
+        cap = self.hk.shape[1]
+        hk = np.empty((4, 2 * cap), dtype=np.int64)
+        hg = np.empty(2 * cap, dtype=np.float64)
+        hk[:, :cap] = self.hk
+        hg[:cap] = self.hg
+        self.hk, self.hg = hk, hg
+
+    def grow_trace(self):
+        cap = self.ei.shape[1]
+        new = max(1024, 2 * cap)
+        ei = np.empty((3, new), dtype=np.int64)
+        ef = np.empty((2, new), dtype=np.float64)
+        ei[:, :cap] = self.ei
+        ef[:, :cap] = self.ef
+        self.ei, self.ef = ei, ef
+
+
+_LOCAL = threading.local()
+_CHUNK = 1 << 16  # heap pops per kernel call: Python code (and so Ctrl-C) runs between chunks
+
+
+def _buffers(grid: GridMap) -> _Buffers:
+    """This thread's buffers for ``grid`` (by identity: GridMap equality would compare every cell)."""
+    cache = getattr(_LOCAL, "buffers", None)
+    if cache is None:
+        cache = _LOCAL.buffers = {}
+    key = id(grid)
+    entry = cache.get(key)
+    if entry is not None and entry[0]() is grid:
+        return entry[1]
+    buf = _Buffers(grid.width * grid.height)
+    cache[key] = (weakref.ref(grid, lambda _, c=cache, k=key: c.pop(k, None)), buf)
+    return buf
+
+
+def _check_cancel() -> None:
+    """Between chunks: raise if :func:`agvpaper.planning.batch.plan_many` cancelled this thread's work."""
+    cancel = getattr(_LOCAL, "cancel", None)
+    if cancel is not None and cancel.is_set():
+        raise KeyboardInterrupt("planning cancelled")
+
+
+def _free_cell(grid: GridMap, cell, name: str) -> Cell:
+    """``grid.check_free_cell(cell, name)``, with a fast path for a tuple of two plain ints."""
+    if type(cell) is tuple and len(cell) == 2:
+        x, y = cell
+        if type(x) is int and type(y) is int and 0 <= x < grid.width and 0 <= y < grid.height \
+                and not grid.blocked[y, x]:
+            return cell
+    return grid.check_free_cell(cell, name)
+
+
+def _search(grid: GridMap, s, t, ddx, ddy, corner_cutting: bool, hcode: int, tcode: int, trace: bool):
+    """Run the kernel in chunks until it finishes; return ``(found, buffers)``."""
+    buf = _buffers(grid)
+    buf.gen += 1
+    st = buf.st
+    st[:] = 0
+    st[_k.F_GEN] = buf.gen
+    if trace and buf.ei.shape[1] < 16:
+        buf.grow_trace()  # room for the start's event before the kernel's first check
+    W = grid.width
+    args = (ddx, ddy, corner_cutting, hcode, tcode, s[1] * W + s[0], t[1] * W + t[0], trace, _CHUNK)
+    try:
+        while True:
+            status = _k.search(grid.blocked, buf.stamp, buf.g, buf.parent, buf.hk, buf.hg, buf.ei, buf.ef, st, *args)
+            if status == _k.S_FOUND or status == _k.S_EXHAUSTED:
+                return status == _k.S_FOUND, buf
+            if status == _k.S_GROW_HEAP:
+                buf.grow_heap()
+            elif status == _k.S_GROW_TRACE:
+                buf.grow_trace()
+            else:
+                _check_cancel()
+    except SystemError as exc:  # a signal that arrived while the kernel ran, reported by its wrapper
+        if isinstance(exc.__cause__ or exc.__context__, KeyboardInterrupt):
+            raise KeyboardInterrupt from None
+        raise
 
 
 def astar(
@@ -190,7 +324,8 @@ def astar(
     ------
     InvalidQueryError
         If ``grid`` is not a GridMap, start or goal is not an integer cell, is off the map or
-        on an obstacle, or an option is unknown.
+        on an obstacle, or an option is unknown or of the wrong type (``corner_cutting`` and
+        ``trace`` must be bools, numpy bools included; ``connectivity`` the int 4 or 8).
     NoPathError
         If the goal cannot be reached from the start.
 
@@ -215,41 +350,49 @@ def astar(
     .. [2] Y. Zhang et al., "Development of Path Planning Approach Using Improved A-star
        Algorithm in AGV System", Sec. 2.
     """
+    res, _ = _astar(grid, start, goal, connectivity, corner_cutting, heuristic, tie_break, directions, trace)
+    return res
+
+
+def _astar(grid, start, goal, connectivity=8, corner_cutting=False, heuristic="euclidean", tie_break="fifo",
+           directions=None, trace=False) -> tuple[PlanResult, np.ndarray]:
+    """:func:`astar` (positional options), returning also the path's flat cell ids."""
     if not isinstance(grid, GridMap):
         raise InvalidQueryError(f"grid must be a GridMap, got {type(grid).__name__}")
     conn, hcode, tcode = _check_options(connectivity, heuristic, tie_break)
-    ddx, ddy = _check_directions(conn, directions)
-    s = grid.check_free_cell(start, "start")
-    t = grid.check_free_cell(goal, "goal")
-    n = grid.width * grid.height
-    cap = (10 * n + 16) if trace else 0
-    found, parent, g, expanded, pushes, reopened, ek, en, ep, eg, ef, nev = _k.search(
-        grid.blocked, s, t, ddx, ddy, bool(corner_cutting), hcode, tcode, cap
-    )
+    cc = check_bool(corner_cutting, "corner_cutting")
+    trace = check_bool(trace, "trace")
+    if directions is None:
+        ddx, ddy = _DEFAULT_MOVES[conn]
+    else:
+        ddx, ddy = _check_directions(conn, directions)
+    s = _free_cell(grid, start, "start")
+    t = _free_cell(grid, goal, "goal")
+    found, buf = _search(grid, s, t, ddx, ddy, cc, hcode, tcode, trace)
     if not found:
-        reach = int(np.isfinite(g).sum())
+        reach = int(np.count_nonzero(buf.stamp >= 2 * buf.gen))
         raise NoPathError(
             f"no path from start {s} to goal {t}: the goal is not reachable "
             f"({reach} cells reachable from the start, {conn}-connected, "
-            f"corner_cutting={bool(corner_cutting)})"
+            f"corner_cutting={cc})"
         )
     W = grid.width
     goal_id = t[1] * W + t[0]
-    ids = [goal_id]
-    while parent[ids[-1]] >= 0:
-        ids.append(int(parent[ids[-1]]))
-    ids.reverse()
-    path = [(int(i % W), int(i // W)) for i in ids]
+    ids = _k.path_ids(buf.parent, goal_id)
+    path = list(zip((ids % W).tolist(), (ids // W).tolist()))
     events = None
+    st = buf.st
     if trace:
+        nev = int(st[_k.F_NEV])
+        kinds, nodes, parents = buf.ei[:, :nev].tolist()
+        gs, fs = buf.ef[:, :nev].tolist()
         events = [
             SearchEvent(
-                _EVENT_NAMES[int(ek[i])],
-                (int(en[i] % W), int(en[i] // W)),
-                None if ep[i] < 0 else (int(ep[i] % W), int(ep[i] // W)),
-                float(eg[i]),
-                float(ef[i]),
+                _EVENT_NAMES[k], (u % W, u // W), None if p < 0 else (p % W, p // W), gv, fv
             )
-            for i in range(nev)
+            for k, u, p, gv, fv in zip(kinds, nodes, parents, gs, fs)
         ]
-    return PlanResult(path, float(g[goal_id]), int(expanded), int(pushes), int(reopened), events)
+        buf.ei, buf.ef = buf.ei[:, :0].copy(), buf.ef[:, :0].copy()  # keep no trace memory
+    res = PlanResult(path, float(buf.g[goal_id]), int(st[_k.F_EXPANDED]), int(st[_k.F_PUSHES]),
+                     int(st[_k.F_REOPENED]), events)
+    return res, ids

@@ -35,12 +35,14 @@ in our copy of the paper, so the naming is ours): ``N = (x, y)``, ``M = (x + 1, 
 
 Which obstacle cells are tested
 -------------------------------
-:func:`line_of_sight` tests every obstacle cell whose closed square meets the closed bounding
-box of the segment. For a segment between the centres of cells ``(ax, ay)`` and ``(cx, cy)``
-these are exactly the obstacle cells of the cell rectangle
-``min(ax, cx) <= x <= max(ax, cx)``, ``min(ay, cy) <= y <= max(ay, cy)``. No other cell can
-meet the segment, so the answer is the same as testing every obstacle of the map. The map
-border is not an obstacle (a segment between two centres stays inside the map).
+:func:`line_of_sight` tests the obstacle cells whose closed square meets the closed segment
+(its exact supercover), walking them column by column in doubled integer coordinates:
+``O(max(|dx|, |dy|))`` cells for a segment spanning ``dx`` columns and ``dy`` rows, stopping at
+the first hit. A cell that the ``"paper"`` test reports meets the open square, so it is in the
+supercover too: the answer is the same as testing every obstacle of the map.
+:func:`blocking_cells` (a reporting tool) tests every obstacle cell of the rectangle spanned by
+the two cells, which no other cell can meet. The map border is not an obstacle (a segment
+between two centres stays inside the map).
 
 Examples
 --------
@@ -61,8 +63,8 @@ from numbers import Rational, Real
 from typing import Sequence
 
 import numpy as np
-from numba import njit
 
+from ._los_kernel import _hits_paper, _hits_safe, _segment_blocked
 from ..errors import InvalidQueryError
 from ..grid import GridMap, as_cell
 
@@ -397,80 +399,8 @@ def segment_hits_cell_safe(a, c, cell) -> bool:
 
 
 # --------------------------------------------------------------------------------------------
-# fast line of sight between cell centres (doubled integer coordinates)
+# fast line of sight between cell centres (doubled integer coordinates, in _los_kernel)
 # --------------------------------------------------------------------------------------------
-@njit(cache=True, inline="always")
-def _cr(ox, oy, ax, ay, bx, by):
-    return (ax - ox) * (by - oy) - (ay - oy) * (bx - ox)
-
-
-@njit(cache=True, inline="always")
-def _opp(u, v):
-    return (u > 0 and v < 0) or (u < 0 and v > 0)
-
-
-@njit(cache=True)
-def _hits_paper(X0, Y0, X1, Y1, x0, y0):
-    """Doubled coordinates: segment (X0, Y0)-(X1, Y1) vs cell square [x0, x0+2] x [y0, y0+2]."""
-    x1 = x0 + 2
-    y1 = y0 + 2
-    # diagonal N=(x0, y0) -> Q=(x1, y1)
-    if _opp(_cr(X0, Y0, X1, Y1, x1, y1), _cr(X0, Y0, X1, Y1, x0, y0)) and _opp(
-        _cr(x0, y0, x1, y1, X0, Y0), _cr(x0, y0, x1, y1, X1, Y1)
-    ):
-        return True
-    # diagonal P=(x0, y1) -> M=(x1, y0)
-    if _opp(_cr(X0, Y0, X1, Y1, x1, y0), _cr(X0, Y0, X1, Y1, x0, y1)) and _opp(
-        _cr(x0, y1, x1, y0, X0, Y0), _cr(x0, y1, x1, y0, X1, Y1)
-    ):
-        return True
-    return False
-
-
-@njit(cache=True)
-def _hits_safe(X0, Y0, X1, Y1, x0, y0):
-    """Doubled coordinates; the caller guarantees the extents overlap (closed)."""
-    x1 = x0 + 2
-    y1 = y0 + 2
-    s0 = _cr(X0, Y0, X1, Y1, x0, y0)
-    s1 = _cr(X0, Y0, X1, Y1, x1, y0)
-    s2 = _cr(X0, Y0, X1, Y1, x1, y1)
-    s3 = _cr(X0, Y0, X1, Y1, x0, y1)
-    if s0 > 0 and s1 > 0 and s2 > 0 and s3 > 0:
-        return False
-    if s0 < 0 and s1 < 0 and s2 < 0 and s3 < 0:
-        return False
-    return True
-
-
-@njit(cache=True)
-def _segment_blocked(blocked, ax, ay, cx, cy, mode):
-    """True if the segment between the centres of cells (ax, ay) and (cx, cy) meets an obstacle.
-
-    mode 0 = paper (Eqs. 12-15), 1 = safe (closed supercover). Tests the obstacle cells of the
-    cell rectangle spanned by the two cells (those whose square meets the segment's box).
-    """
-    H, W = blocked.shape
-    X0 = 2 * ax + 1
-    Y0 = 2 * ay + 1
-    X1 = 2 * cx + 1
-    Y1 = 2 * cy + 1
-    xlo = max(min(ax, cx), 0)
-    xhi = min(max(ax, cx), W - 1)
-    ylo = max(min(ay, cy), 0)
-    yhi = min(max(ay, cy), H - 1)
-    for oy in range(ylo, yhi + 1):
-        for ox in range(xlo, xhi + 1):
-            if blocked[oy, ox]:
-                if mode == 0:
-                    if _hits_paper(X0, Y0, X1, Y1, 2 * ox, 2 * oy):
-                        return True
-                else:
-                    if _hits_safe(X0, Y0, X1, Y1, 2 * ox, 2 * oy):
-                        return True
-    return False
-
-
 def check_line_of_sight_mode(mode) -> int:
     """Validate a ``line_of_sight`` option; return its kernel code."""
     if not isinstance(mode, str) or mode not in _MODE_CODE:
@@ -527,7 +457,8 @@ def line_of_sight(grid: GridMap, a_cell, c_cell, mode: str = "safe") -> bool:
     -----
     The obstacle cells tested are those whose closed square meets the segment's bounding box:
     the obstacle cells of the rectangle of cells spanned by ``a_cell`` and ``c_cell``. The test
-    runs in a numba kernel in doubled integer coordinates, cost proportional to that rectangle.
+    runs in a numba kernel in doubled integer coordinates and visits only the cells the segment
+    touches: cost ``O(max(|dx|, |dy|))``.
 
     Examples
     --------

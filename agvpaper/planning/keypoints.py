@@ -50,13 +50,14 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from numba import njit
 
-from .astar import PlanResult, astar
+from ._jit import jit
+from .astar import PlanResult, _astar
 from ..errors import InvalidQueryError
-from .geometry import _segment_blocked, check_line_of_sight_mode
+from ._los_kernel import _segment_blocked
+from .geometry import check_line_of_sight_mode
 from ..grid import Cell, GridMap, as_cell
-from .metrics import PathMetrics, path_metrics
+from .metrics import PathMetrics
 
 __all__ = [
     "select_key_points",
@@ -72,20 +73,20 @@ KEY_POINT_MODES = ("complete", "paper")
 _ACTIONS = ("collinear", "clear", "blocked")
 
 
-@njit(cache=True)
-def _fig7_loop(blocked, xs, ys, los):
+@jit
+def _fig7_loop(blocked, xs, ys, los, record=True):
     """The Fig. 7 loop on a path of n >= 3 cells, as a linked list of original indices.
 
     Returns ``(keep, t_i, t_a, t_b, t_c, t_act, n_steps)``: ``keep[k]`` says whether the
     original point k survives; step s looked at original points ``t_a[s], t_b[s], t_c[s]``
     (= P(i), P(i+1), P(i+2) with ``i = t_i[s]``) and took action ``t_act[s]``
-    (0 collinear, 1 clear, 2 blocked).
+    (0 collinear, 1 clear, 2 blocked); with ``record=False`` the step arrays are empty.
     """
     n = xs.shape[0]
     nxt = np.empty(n, np.int64)
     for k in range(n):
         nxt[k] = k + 1
-    cap = 2 * n
+    cap = 2 * n if record else 0
     t_i = np.empty(cap, np.int64)
     t_a = np.empty(cap, np.int64)
     t_b = np.empty(cap, np.int64)
@@ -108,11 +109,12 @@ def _fig7_loop(blocked, xs, ys, los):
         else:
             act = 2
             cur = b
-        t_i[s] = i
-        t_a[s] = a
-        t_b[s] = b
-        t_c[s] = c
-        t_act[s] = act
+        if record:
+            t_i[s] = i
+            t_a[s] = a
+            t_b[s] = b
+            t_c[s] = c
+            t_act[s] = act
         if act == 2:
             i += 1
         s += 1
@@ -123,6 +125,140 @@ def _fig7_loop(blocked, xs, ys, los):
         k = nxt[k]
     keep[n - 1] = True
     return keep, t_i, t_a, t_b, t_c, t_act, s
+
+
+@jit
+def _collinear_pass(xs, ys, idx):
+    """The final pass of ``mode="complete"`` on the points ``idx``: drop every point collinear
+    with its two neighbours (a stack pass, as :func:`_run`)."""
+    out = np.empty_like(idx)
+    m = 0
+    for k in range(idx.shape[0]):
+        p = idx[k]
+        while m >= 2:
+            a = out[m - 2]
+            b = out[m - 1]
+            if (xs[b] - xs[a]) * (ys[p] - ys[a]) - (ys[b] - ys[a]) * (xs[p] - xs[a]) != 0:
+                break
+            m -= 1
+        out[m] = p
+        m += 1
+    return out[:m]
+
+
+@jit
+def _block_sum(a, lo, n):
+    """numpy's pairwise-sum leaf: ``n <= 128`` values, eight running sums when ``n >= 8``."""
+    if n < 8:
+        res = 0.0
+        for i in range(lo, lo + n):
+            res += a[i]
+        return res
+    r = a[lo:lo + 8].copy()
+    i = 8
+    m = n - n % 8
+    while i < m:
+        for j in range(8):
+            r[j] += a[lo + i + j]
+        i += 8
+    res = ((r[0] + r[1]) + (r[2] + r[3])) + ((r[4] + r[5]) + (r[6] + r[7]))
+    while i < n:
+        res += a[lo + i]
+        i += 1
+    return res
+
+
+@jit
+def _pairwise_sum(a):
+    """``a.sum()`` exactly as numpy computes it (pairwise: halves rounded down to a multiple of
+    8, leaves of at most 128 values), without recursion, so that lengths equal those of
+    :func:`agvpaper.planning.metrics.path_metrics`."""
+    n = a.shape[0]
+    if n <= 128:
+        return 0.0 + _block_sum(a, 0, n)
+    f_lo = np.empty(64, np.int64)
+    f_n = np.empty(64, np.int64)
+    f_left = np.empty(64)
+    f_state = np.zeros(64, np.int64)
+    sp = 0
+    f_lo[0] = 0
+    f_n[0] = n
+    ret = 0.0
+    returning = False
+    while True:
+        lo = f_lo[sp]
+        m = f_n[sp]
+        n2 = m // 2
+        n2 -= n2 % 8
+        if returning:
+            if f_state[sp] == 0:  # the left half is done: keep it, do the right half
+                f_left[sp] = ret
+                f_state[sp] = 1
+                sp += 1
+                f_lo[sp] = lo + n2
+                f_n[sp] = m - n2
+                f_state[sp] = 0
+                returning = False
+                continue
+            ret = f_left[sp] + ret
+        elif m <= 128:
+            ret = _block_sum(a, lo, m)
+        else:
+            sp += 1
+            f_lo[sp] = lo
+            f_n[sp] = n2
+            f_state[sp] = 0
+            continue
+        if sp == 0:
+            return 0.0 + ret
+        sp -= 1
+        returning = True
+
+
+@jit
+def _polyline_metrics(xs, ys, idx):
+    """Length (summed as numpy does) and turns of the polyline through the points ``idx``, with
+    the arithmetic of :func:`agvpaper.planning.metrics.path_metrics`."""
+    m = idx.shape[0]
+    seglen = np.empty(max(m - 1, 0))
+    turns = 0
+    have = False
+    px = 0.0
+    py = 0.0
+    for k in range(m - 1):
+        dx = float(xs[idx[k + 1]] - xs[idx[k]])
+        dy = float(ys[idx[k + 1]] - ys[idx[k]])
+        seglen[k] = np.hypot(dx, dy)
+        if dx != 0 or dy != 0:
+            if have:
+                cross = px * dy - py * dx
+                dot = px * dx + py * dy
+                scale = np.hypot(px, py) * np.hypot(dx, dy)
+                if abs(cross) > 1e-12 * scale or dot < 0:
+                    turns += 1
+            px = dx
+            py = dy
+            have = True
+    return _pairwise_sum(seglen), turns
+
+
+@jit
+def _improved_core(blocked, ids, los, complete):
+    """Key points of the A* path ``ids`` (flat cell ids) and the metrics of both polylines."""
+    W = blocked.shape[1]
+    n = ids.shape[0]
+    xs = ids % W
+    ys = ids // W
+    if n <= 2:
+        idx = np.arange(n)
+    else:
+        keep = _fig7_loop(blocked, xs, ys, los, False)[0]
+        idx = np.flatnonzero(keep)
+        if complete:
+            idx = _collinear_pass(xs, ys, idx)
+    a_len, a_turns = _polyline_metrics(xs, ys, np.arange(n))
+    k_len, k_turns = _polyline_metrics(xs, ys, idx)
+    return idx, a_len, a_turns, k_len, k_turns
 
 
 @dataclass(frozen=True)
@@ -194,6 +330,7 @@ class ImprovedResult:
 
 
 def _check_mode(mode) -> str:
+    """Validate a ``mode`` option (one of :data:`KEY_POINT_MODES`)."""
     if not isinstance(mode, str) or mode not in KEY_POINT_MODES:
         raise InvalidQueryError(f"unknown mode {mode!r}; choose one of {', '.join(repr(m) for m in KEY_POINT_MODES)}")
     return mode
@@ -247,7 +384,7 @@ def _run(grid: GridMap, path, line_of_sight: str, mode: str, want_trace: bool):
             )
             if act != "blocked":
                 current.remove(int(t_b[s]))
-    points = [c for c, k in zip(cells, keep) if k]
+    points = [cells[k] for k in np.flatnonzero(keep).tolist()]
     if mode == "complete":
         out: list[Cell] = []
         for k, p in enumerate(points):
@@ -354,6 +491,13 @@ def improved_astar(grid: GridMap, start, goal, *, line_of_sight: str = "safe", m
     -------
     ImprovedResult
 
+    Notes
+    -----
+    The key points and both sets of metrics come from one compiled pass over the A* path (the
+    same loop, line-of-sight walk and arithmetic as :func:`select_key_points` and
+    :func:`agvpaper.planning.metrics.path_metrics`, hence the same values): the whole call costs
+    little more than the A* search itself.
+
     Raises
     ------
     InvalidQueryError
@@ -373,8 +517,12 @@ def improved_astar(grid: GridMap, start, goal, *, line_of_sight: str = "safe", m
     >>> r.key_point_centres
     [(0.5, 0.5), (1.5, 2.5), (3.5, 2.5)]
     """
-    check_line_of_sight_mode(line_of_sight)
+    los = check_line_of_sight_mode(line_of_sight)
     _check_mode(mode)
-    res = astar(grid, start, goal, **astar_options)
-    keys = select_key_points(grid, res.path, line_of_sight=line_of_sight, mode=mode)
-    return ImprovedResult(list(res.path), keys, path_metrics(res.path), path_metrics(keys), res, line_of_sight, mode)
+    res, ids = _astar(grid, start, goal, **astar_options)
+    idx, a_len, a_turns, k_len, k_turns = _improved_core(grid.blocked, ids, los, mode == "complete")
+    path = res.path
+    keys = [path[k] for k in idx.tolist()]
+    return ImprovedResult(list(path), keys, PathMetrics(len(path), a_len, a_turns),
+                          PathMetrics(len(keys), k_len, k_turns), res, line_of_sight, mode)
+

@@ -1,0 +1,201 @@
+"""Many queries on one map at once: :func:`plan_many`.
+
+The compiled kernels release the GIL (``nogil=True``), so a thread pool runs several searches
+truly in parallel on one machine; each thread keeps its own search buffers. Any
+:class:`concurrent.futures.Executor` can be passed instead, e.g. a process pool or a cluster.
+With `dask.distributed <https://distributed.dask.org>`_ (not a dependency of agvpaper)::
+
+    from dask.distributed import Client
+    client = Client("scheduler-address:8786")
+    results = plan_many(grid, queries, executor=client.get_executor())
+
+The grid, a block of queries and the options travel to the workers by pickle, so ``planner``
+must then be a module-level function (the defaults are).
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import threading
+from concurrent.futures import Executor, ThreadPoolExecutor
+
+from .astar import _LOCAL, astar, check_astar_options, check_bool
+from .geometry import check_line_of_sight_mode
+from .keypoints import _check_mode, improved_astar
+from ..errors import AgvPaperError, InvalidQueryError
+from ..grid import GridMap
+
+__all__ = ["plan_many", "ERROR_MODES"]
+
+#: The ``errors`` values of :func:`plan_many`.
+ERROR_MODES = ("raise", "return")
+
+
+def _default_workers() -> int:
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:  # not on Linux
+        return os.cpu_count() or 1
+
+
+def _check_queries(grid: GridMap, queries) -> list[tuple]:
+    if isinstance(queries, (str, bytes, dict)):
+        raise InvalidQueryError(f"queries must be a sequence of (start, goal) pairs, got {type(queries).__name__}")
+    try:
+        items = list(queries)
+    except TypeError:
+        raise InvalidQueryError(f"queries must be a sequence of (start, goal) pairs, got {type(queries).__name__}") from None
+    out = []
+    for k, q in enumerate(items):
+        try:
+            start, goal = q
+        except (TypeError, ValueError):
+            raise InvalidQueryError(f"queries[{k}] must be a (start, goal) pair, got {q!r}") from None
+        out.append((start, goal))
+    return out
+
+
+def _check_default_options(improved: bool, options: dict) -> None:
+    """Validate the options of the default planner once, before any thread starts."""
+    opts = dict(options)
+    if improved:
+        check_line_of_sight_mode(opts.pop("line_of_sight", "safe"))
+        _check_mode(opts.pop("mode", "complete"))
+    check_astar_options(**opts)  # an unknown keyword is Python's TypeError, as for astar
+
+
+def _run_block(planner, grid, block, options, errors, cancel=None):
+    """Plan ``block`` (a list of (start, goal)) in order; the task each worker runs."""
+    if cancel is not None:
+        _LOCAL.cancel = cancel
+    out = []
+    try:
+        for start, goal in block:
+            if cancel is not None and cancel.is_set():
+                break
+            try:
+                out.append(planner(grid, start, goal, **options))
+            except AgvPaperError as exc:
+                if errors == "raise":
+                    return out, exc
+                out.append(exc)
+    finally:
+        if cancel is not None:
+            _LOCAL.cancel = None
+    return out, None
+
+
+def plan_many(grid: GridMap, queries, *, improved: bool = False, workers: int | None = None,
+              executor: Executor | None = None, planner=None, errors: str = "raise", **options) -> list:
+    """Plan many ``(start, goal)`` queries on one map, in parallel; results in query order.
+
+    Parameters
+    ----------
+    grid : GridMap
+        The occupancy grid, shared by all queries.
+    queries : sequence of (start, goal)
+        The queries; each ``start`` and ``goal`` as for :func:`agvpaper.planning.astar`.
+    improved : bool, default False
+        Plan with :func:`agvpaper.planning.keypoints.improved_astar` instead of
+        :func:`agvpaper.planning.astar` (when ``planner`` is not given).
+    workers : int, optional
+        Threads of the pool; default: every core this process may use. ``1`` plans in the
+        calling thread. Ignored when ``executor`` is given.
+    executor : concurrent.futures.Executor, optional
+        Where to run the work instead of a new thread pool (left open afterwards): a process
+        pool, or ``dask.distributed.Client(...).get_executor()`` for a cluster.
+    planner : callable, optional
+        ``planner(grid, start, goal, **options)`` for each query, e.g. another planner of this
+        package; default ``astar`` (``improved_astar`` with ``improved=True``).
+    errors : {"raise", "return"}
+        ``"raise"`` (default): raise the error of the first query, in query order, that fails
+        (a :class:`~agvpaper.errors.NoPathError`, say), as a loop of single calls would.
+        ``"return"``: put the exception in that query's place and go on.
+    **options
+        Keyword options of the planner (for the default planners: those of ``astar``, and
+        ``line_of_sight``, ``mode`` with ``improved=True``), checked before any search starts.
+
+    Returns
+    -------
+    list
+        One result per query, in query order, equal to ``planner(grid, start, goal, **options)``.
+
+    Raises
+    ------
+    InvalidQueryError
+        If ``grid`` is not a GridMap, ``queries`` is not a sequence of pairs, an option is
+        invalid, or (with ``errors="raise"``) a query's cells are invalid.
+    NoPathError
+        With ``errors="raise"``, if a query's goal cannot be reached.
+
+    Notes
+    -----
+    Ctrl-C while the calling thread waits cancels the remaining queries and stops the running
+    searches within one kernel chunk (milliseconds) before ``KeyboardInterrupt`` propagates.
+
+    Examples
+    --------
+    >>> from agvpaper import GridMap
+    >>> g = GridMap.empty(8, 8)
+    >>> rs = plan_many(g, [((0, 0), (7, 7)), ((0, 7), (3, 0))], workers=2)
+    >>> [r.length for r in rs] == [astar(g, (0, 0), (7, 7)).length, astar(g, (0, 7), (3, 0)).length]
+    True
+    >>> [len(r.key_points) for r in plan_many(g, [((0, 0), (7, 7)), ((0, 0), (7, 3))], improved=True)]
+    [2, 2]
+    """
+    if not isinstance(grid, GridMap):
+        raise InvalidQueryError(f"grid must be a GridMap, got {type(grid).__name__}")
+    improved = check_bool(improved, "improved")
+    if not isinstance(errors, str) or errors not in ERROR_MODES:
+        raise InvalidQueryError(f"unknown errors {errors!r}; choose one of {', '.join(repr(m) for m in ERROR_MODES)}")
+    if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int) or workers < 1):
+        raise InvalidQueryError(f"workers must be a positive int or None, got {workers!r}")
+    if executor is not None and not isinstance(executor, Executor):
+        raise InvalidQueryError(f"executor must be a concurrent.futures.Executor, got {type(executor).__name__}")
+    if planner is None:
+        _check_default_options(improved, options)
+        planner = improved_astar if improved else astar
+    elif not callable(planner):
+        raise InvalidQueryError(f"planner must be callable, got {planner!r}")
+    elif improved:
+        raise InvalidQueryError("improved=True chooses the default planner; give it or planner=, not both")
+    qs = _check_queries(grid, queries)
+    if not qs:
+        return []
+    n_workers = _default_workers() if workers is None else workers
+    if executor is None and n_workers == 1:
+        out, exc = _run_block(planner, grid, qs, options, errors)
+        if exc is not None:
+            raise exc
+        return out
+    return _run_parallel(planner, grid, qs, options, errors, executor, n_workers)
+
+
+def _run_parallel(planner, grid, qs, options, errors, executor, n_workers) -> list:
+    """Blocks of queries on a pool (a few blocks per worker, for balance); results in order."""
+    own = executor is None
+    if own:
+        executor = ThreadPoolExecutor(max_workers=n_workers, thread_name_prefix="agvpaper-plan")
+    cancel = threading.Event() if isinstance(executor, ThreadPoolExecutor) else None
+    n_blocks = min(len(qs), 8 * n_workers)
+    size = math.ceil(len(qs) / n_blocks)
+    blocks = [qs[i:i + size] for i in range(0, len(qs), size)]
+    futures = [executor.submit(_run_block, planner, grid, b, options, errors, cancel) for b in blocks]
+    results: list = []
+    try:
+        for f in futures:
+            out, exc = f.result()
+            results.extend(out)
+            if exc is not None:
+                raise exc
+    except BaseException:
+        if cancel is not None:
+            cancel.set()
+        for f in futures:
+            f.cancel()
+        raise
+    finally:
+        if own:
+            executor.shutdown(wait=True, cancel_futures=True)
+    return results

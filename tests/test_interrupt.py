@@ -1,0 +1,113 @@
+"""Ctrl-C during a long search: KeyboardInterrupt (and the CLI's exit 130), never a crash.
+
+Each test runs a child process that starts a search far longer than the test's wait (a full
+Dijkstra flood of a 3000x3000 map, seconds of work even on an idle machine, after
+which the child would print "finished"), sends it SIGINT shortly after it says "go", and
+checks how it ended. Before the kernel ran in bounded chunks, the first search of a process
+died with SIGSEGV here and a later one raised SystemError.
+"""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import textwrap
+import time
+
+import pytest
+
+pytestmark = pytest.mark.skipif(sys.platform == "win32", reason="POSIX signals")
+
+N = 3000
+CHILD = textwrap.dedent(
+    f"""
+    import sys
+    from agvpaper import GridMap, astar
+    g = GridMap.empty({N}, {N})
+    if sys.argv[1] == "warm":
+        astar(g, (0, 0), (3, 3))
+    print("go", flush=True)
+    try:
+        r = astar(g, (0, 0), ({N - 1}, {N - 1}), heuristic="zero")
+    except KeyboardInterrupt:
+        print("interrupted", flush=True)
+        raise
+    print("finished", r.expanded, flush=True)
+    """
+)
+
+
+def _interrupt(cmd, *, wait_s: float = 0.8, **kw):
+    p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, **kw)
+    try:
+        first = p.stdout.readline().strip()
+        time.sleep(wait_s)
+        p.send_signal(signal.SIGINT)
+        out, err = p.communicate(timeout=120)  # a guard against a hang, not a speed bound
+    finally:
+        if p.poll() is None:
+            p.kill()
+    return first, p.returncode, out, err
+
+
+@pytest.mark.parametrize("mode", ["first", "warm"])
+def test_sigint_raises_keyboard_interrupt(mode, tmp_path):
+    script = tmp_path / "child.py"
+    script.write_text(CHILD)
+    first, rc, out, err = _interrupt([sys.executable, str(script), mode])
+    assert first == "go"
+    assert out.strip() == "interrupted", (out, err)
+    assert err.strip().splitlines()[-1] == "KeyboardInterrupt", err
+    assert "SystemError" not in err
+    assert rc == -signal.SIGINT  # an uncaught KeyboardInterrupt ends Python by SIGINT
+
+
+def test_cli_exits_130_with_one_line(tmp_path):
+    mp = tmp_path / "big.map"
+    mp.write_text(f"type octile\nheight {N}\nwidth {N}\nmap\n" + ("." * N + "\n") * N)
+    # the CLI prints nothing before planning: a wrapper says "go" when the search starts
+    wrapper = tmp_path / "cli.py"
+    wrapper.write_text(textwrap.dedent(
+        """
+        import importlib
+        import sys
+        from agvpaper.__main__ import main
+        A = importlib.import_module("agvpaper.planning.astar")  # the module, not the function
+        search = A._search
+        def announced(*args):
+            print("go", flush=True)
+            return search(*args)
+        A._search = announced
+        sys.exit(main(sys.argv[1:]))
+        """
+    ))
+    args = [sys.executable, str(wrapper), "plan", str(mp), "--start", "0", "0", "--goal", str(N - 1), str(N - 1),
+            "--heuristic", "zero"]
+    first, rc, out, err = _interrupt(args)
+    assert first == "go"
+    assert rc == 130, (out, err)
+    assert err.strip().splitlines() == ["agvpaper: interrupted"]
+
+
+def test_sigint_during_plan_many_stops_the_workers(tmp_path):
+    script = tmp_path / "batch.py"
+    script.write_text(textwrap.dedent(
+        f"""
+        from agvpaper import GridMap
+        from agvpaper.planning.batch import plan_many
+        g = GridMap.empty({N}, {N})
+        print("go", flush=True)
+        try:
+            plan_many(g, [((0, 0), ({N - 1}, {N - 1}))] * 4, workers=2, heuristic="zero")
+        except KeyboardInterrupt:
+            print("interrupted", flush=True)
+            raise
+        print("finished", flush=True)
+        """
+    ))
+    first, rc, out, err = _interrupt([sys.executable, str(script)], env={**os.environ})
+    assert first == "go"
+    assert out.strip() == "interrupted", (out, err)
+    assert rc == -signal.SIGINT
