@@ -1,54 +1,79 @@
 """agvpaper: a reproduction of Zhang et al., *Development of Path Planning Approach Using
-Improved A-star Algorithm in AGV System*.
+Improved A-star Algorithm in AGV System*, and the planner behind it.
 
-The coordinate convention used everywhere is written once, in :mod:`agvpaper.grid`.
+:mod:`agvpaper.planning` is the planner (every name below but the grid, map I/O and errors comes
+from there); :mod:`agvpaper.paper` reproduces the paper. The coordinate convention used
+everywhere is written once, in :mod:`agvpaper.grid`.
 """
 
-from .planning.aco import AcoResult, aco
-from .planning.astar import DIRECTIONS, PlanResult, SearchEvent, astar
 from .errors import AgvPaperError, InvalidQueryError, MapFormatError, NoPathError
 from .grid import Cell, GridMap, as_cell, cell_centre, cell_of_point
+from .mapio import Scenario, read_map, read_map_file, read_movingai_map, read_movingai_scenarios, write_map
+from .planning.aco import AcoResult, aco
+from .planning.anyangle import AnyAngleResult, any_angle_optimum, corner_path_valid, corner_segment_clear
+from .planning.astar import DIRECTIONS, PlanResult, SearchEvent, astar
+from .planning.batch import plan_many
+from .planning.fastest import FastestResult, fastest_path
 from .planning.geometry import blocking_cells, line_of_sight
 from .planning.keypoints import ImprovedResult, improved_astar, key_point_trace, select_key_points
-from .mapio import Scenario, read_map, read_movingai_map, read_movingai_scenarios, write_map
 from .planning.metrics import PathMetrics, path_metrics
+from .planning.motion import Command, MotionModel, motion_commands, operation_time, time_breakdown
 from .planning.obstacles import obstacle_rectangles, path_clearance, standardize_obstacles
 from .planning.rotation import Turn, turn_instructions
+from .planning.taut import TautResult, taut_path
+from .planning.theta_star import ThetaResult, theta_star
 
-__version__ = "0.1.0"
+__version__ = "0.2.0"
 
 __all__ = [
-    "AcoResult",
-    "aco",
     "AgvPaperError",
-    "Cell",
-    "DIRECTIONS",
-    "GridMap",
     "InvalidQueryError",
     "MapFormatError",
     "NoPathError",
-    "PathMetrics",
-    "PlanResult",
-    "Scenario",
-    "SearchEvent",
+    "Cell",
+    "GridMap",
     "as_cell",
-    "astar",
     "cell_centre",
     "cell_of_point",
-    "path_metrics",
+    "Scenario",
     "read_map",
+    "read_map_file",
     "read_movingai_map",
     "read_movingai_scenarios",
     "write_map",
-    "Turn",
-    "turn_instructions",
-    "standardize_obstacles",
-    "obstacle_rectangles",
-    "path_clearance",
+    "AcoResult",
+    "aco",
+    "AnyAngleResult",
+    "any_angle_optimum",
+    "corner_path_valid",
+    "corner_segment_clear",
+    "DIRECTIONS",
+    "PlanResult",
+    "SearchEvent",
+    "astar",
+    "plan_many",
+    "FastestResult",
+    "fastest_path",
+    "blocking_cells",
+    "line_of_sight",
     "ImprovedResult",
     "improved_astar",
     "key_point_trace",
     "select_key_points",
-    "line_of_sight",
-    "blocking_cells",
+    "PathMetrics",
+    "path_metrics",
+    "Command",
+    "MotionModel",
+    "motion_commands",
+    "operation_time",
+    "time_breakdown",
+    "obstacle_rectangles",
+    "path_clearance",
+    "standardize_obstacles",
+    "Turn",
+    "turn_instructions",
+    "TautResult",
+    "taut_path",
+    "ThetaResult",
+    "theta_star",
 ]

@@ -56,10 +56,10 @@ from dataclasses import dataclass
 from functools import lru_cache
 
 import numpy as np
-from ._jit import jit
 
 from ..errors import InvalidQueryError, NoPathError
 from ..grid import GridMap
+from ._jit import jit
 
 __all__ = ["AnyAngleResult", "VisibilityGraph", "any_angle_optimum", "corner_segment_clear", "convex_corners",
            "visibility_graph", "corner_path_valid"]

@@ -30,9 +30,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import _astar_kernel as _k
 from ..errors import InvalidQueryError, NoPathError
 from ..grid import Cell, GridMap
+from . import _astar_kernel as _k
 
 __all__ = ["astar", "PlanResult", "SearchEvent", "DIRECTIONS", "HEURISTICS", "TIE_BREAKS"]
 

@@ -20,11 +20,11 @@ import os
 import threading
 from concurrent.futures import Executor, ThreadPoolExecutor
 
+from ..errors import AgvPaperError, InvalidQueryError
+from ..grid import GridMap
 from .astar import _LOCAL, astar, check_astar_options, check_bool
 from .geometry import check_line_of_sight_mode
 from .keypoints import _check_mode, improved_astar
-from ..errors import AgvPaperError, InvalidQueryError
-from ..grid import GridMap
 
 __all__ = ["plan_many", "ERROR_MODES"]
 

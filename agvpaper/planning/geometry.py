@@ -60,13 +60,12 @@ from __future__ import annotations
 
 from fractions import Fraction
 from numbers import Rational, Real
-from typing import Sequence
 
 import numpy as np
 
-from ._los_kernel import _hits_paper, _hits_safe, _segment_blocked
 from ..errors import InvalidQueryError
 from ..grid import GridMap, as_cell
+from ._los_kernel import _hits_paper, _hits_safe, _segment_blocked
 
 __all__ = [
     "LINE_OF_SIGHT_MODES",

@@ -51,12 +51,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ._jit import jit
-from .astar import PlanResult, _astar
 from ..errors import InvalidQueryError
-from ._los_kernel import _segment_blocked
-from .geometry import check_line_of_sight_mode
 from ..grid import Cell, GridMap, as_cell
+from ._jit import jit
+from ._los_kernel import _segment_blocked
+from .astar import PlanResult, _astar
+from .geometry import check_line_of_sight_mode
 from .metrics import PathMetrics
 
 __all__ = [

@@ -37,11 +37,11 @@ from dataclasses import dataclass
 from functools import lru_cache
 
 import numpy as np
-from ._jit import jit
 
 from ..errors import InvalidQueryError
 from ..grid import GridMap
-from .anyangle import _seg_clear, convex_corners
+from ._jit import jit
+from .anyangle import _check_grid, _doubled, _seg_clear, convex_corners
 from .keypoints import improved_astar
 
 __all__ = ["TautResult", "taut_path", "pull_taut"]
@@ -251,8 +251,6 @@ def pull_taut(grid: GridMap, points) -> tuple[list[tuple[float, float]], int]:
     >>> pull_taut(g, [(0.5, 0.5), (0.5, 2.5), (2.5, 2.5)])
     ([(0.5, 0.5), (1.0, 2.0), (2.5, 2.5)], 2)
     """
-    from .anyangle import _check_grid, _doubled
-
     _check_grid(grid)
     pts = [_doubled(grid, p, f"points[{k}]") for k, p in enumerate(points)]
     if not pts:

@@ -34,10 +34,10 @@ import threading
 from dataclasses import dataclass
 
 import numpy as np
-from ._jit import jit
 
 from ..errors import InvalidQueryError, NoPathError
 from ..grid import GridMap
+from ._jit import jit
 from .geometry import _segment_blocked, check_line_of_sight_mode
 
 __all__ = ["ThetaResult", "theta_star"]
