@@ -34,28 +34,85 @@ def _cmd_reproduce(args) -> int:
     return 0
 
 
-def _cmd_plan(args) -> int:
+def _plan(args, grid, start, goal, opts):
+    """Run the planner asked for; return (planner, grid path, key points (cells), text lines)."""
     from .planning.astar import astar
+    from .planning.metrics import path_metrics
+    from .planning.rotation import turn_instructions
+
+    if args.fastest:
+        from .planning.fastest import fastest_path
+
+        r = fastest_path(grid, start, goal, _model(args), connectivity=args.connectivity,
+                         corner_cutting=args.corner_cutting, line_of_sight=args.line_of_sight)
+        lines = [f"fastest path: {path_metrics(r.path)}  time={r.time_s:.3f}s  states={r.expanded}",
+                 "cells       : " + " ".join(f"({x},{y})" for x, y in r.path),
+                 f"key points  : {path_metrics(r.key_points)}  (time-aware pass, line of sight {args.line_of_sight!r})"]
+        return "fastest", r.path, r.key_points, lines
+    res = astar(grid, start, goal, **opts)
+    lines = [f"A* path     : {path_metrics(res.path)}  expanded={res.expanded}",
+             "cells       : " + " ".join(f"({x},{y})" for x, y in res.path)]
+    if not args.improved:
+        stops = [0] + [t.index for t in turn_instructions(res.path)] + [len(res.path) - 1]
+        return "astar", res.path, [res.path[i] for i in sorted(set(stops))], lines
+    from .planning.keypoints import select_key_points
+
+    keys = select_key_points(grid, res.path, line_of_sight=args.line_of_sight, mode=args.mode)
+    lines.append(f"key points  : {path_metrics(keys)}  (line of sight {args.line_of_sight!r}, loop {args.mode!r})")
+    return "improved", res.path, keys, lines
+
+
+def _model(args):
+    from .planning.motion import MotionModel
+
+    return MotionModel(speed_mps=args.speed, accel_mps2=args.accel, turn_rate_dps=args.turn_rate,
+                       cell_size_m=args.cell_size)
+
+
+def _cmd_plan(args) -> int:
+    import json
+
     from .mapio import read_map, read_movingai_map
     from .planning.metrics import path_metrics
+    from .planning.motion import motion_commands, operation_time
+    from .planning.rotation import turn_instructions
 
     path = Path(args.map)
     grid = read_movingai_map(path) if path.suffix == ".map" else read_map(path)
+    model = _model(args)
     opts = dict(connectivity=args.connectivity, corner_cutting=args.corner_cutting, heuristic=args.heuristic)
     start, goal = tuple(args.start), tuple(args.goal)
-    res = astar(grid, start, goal, **opts)
-    print(f"A* path     : {path_metrics(res.path)}  expanded={res.expanded}")
-    print("cells       : " + " ".join(f"({x},{y})" for x, y in res.path))
-    if args.improved:
-        from .planning.keypoints import select_key_points
-        from .planning.rotation import turn_instructions
-
-        keys = select_key_points(grid, res.path, line_of_sight=args.line_of_sight, mode=args.mode)
-        centres = [(x + 0.5, y + 0.5) for x, y in keys]
-        print(f"key points  : {path_metrics(keys)}  (line of sight {args.line_of_sight!r}, loop {args.mode!r})")
-        print("centres     : " + " ".join(f"({px:g},{py:g})" for px, py in centres))
-        for t in turn_instructions(centres, y_up=grid.y_up):
-            print(f"turn at ({t.point[0]:g},{t.point[1]:g}): {t.angle_deg:.1f} deg {t.direction}")
+    planner, cells, keys, lines = _plan(args, grid, start, goal, opts)
+    centres = [(x + 0.5, y + 0.5) for x, y in keys]
+    turns = turn_instructions(centres, y_up=grid.y_up)
+    commands = motion_commands(centres, model, y_up=grid.y_up)
+    time_s = operation_time(centres, model)
+    if not args.json:
+        print("\n".join(lines))
+        if planner != "astar":
+            print("centres     : " + " ".join(f"({px:g},{py:g})" for px, py in centres))
+            for t in turns:
+                print(f"turn at ({t.point[0]:g},{t.point[1]:g}): {t.angle_deg:.1f} deg {t.direction}")
+        print(f"operation time: {time_s:.3f} s ({len(commands)} commands; speed {model.speed_mps:g} m/s, "
+              f"accel {model.accel_mps2:g} m/s2, turn rate {model.turn_rate_dps:g} deg/s, cell {model.cell_size_m:g} m)")
+        return 0
+    metrics = path_metrics(centres)
+    out = {
+        "map": str(path), "planner": planner, "start": list(start), "goal": list(goal),
+        "options": {"connectivity": args.connectivity, "corner_cutting": bool(args.corner_cutting),
+                    "heuristic": args.heuristic, "line_of_sight": args.line_of_sight, "mode": args.mode},
+        "cells": [list(c) for c in cells],
+        "key_points": [list(c) for c in centres],
+        "turn_instructions": [{"point": list(t.point), "angle_deg": t.angle_deg, "direction": t.direction}
+                              for t in turns],
+        "commands": [c.as_dict() for c in commands],
+        "operation_time_s": time_s,
+        "length": metrics.length, "turns": metrics.turns, "nodes": metrics.nodes,
+        "grid_path": {"length": path_metrics(cells).length, "turns": path_metrics(cells).turns,
+                      "operation_time_s": operation_time(cells, model)},
+        "model": model.as_dict(),
+    }
+    print(json.dumps(out))
     return 0
 
 
@@ -74,11 +131,20 @@ def _parser() -> argparse.ArgumentParser:
     q.add_argument("--connectivity", type=int, default=8, choices=(4, 8))
     q.add_argument("--corner-cutting", action="store_true")
     q.add_argument("--heuristic", default="euclidean", choices=("euclidean", "octile", "manhattan", "zero"))
-    q.add_argument("--improved", action="store_true", help="also run key-point selection (improved A*) and print the turns")
+    which = q.add_mutually_exclusive_group()
+    which.add_argument("--improved", action="store_true", help="also run key-point selection (improved A*) and print the turns")
+    which.add_argument("--fastest", action="store_true",
+                       help="plan the grid path of least operation time instead, then its time-aware key points")
     q.add_argument("--line-of-sight", default="safe", choices=("safe", "paper"),
                    help="obstacle test of key-point selection: 'safe' (default) or the paper's diagonal test")
     q.add_argument("--mode", default="complete", choices=("complete", "paper"),
                    help="key-point loop: 'complete' (default) or the paper's Fig. 7 loop as printed")
+    q.add_argument("--json", action="store_true",
+                   help="print one JSON object: key points, turn instructions, motion commands, operation time, model")
+    q.add_argument("--speed", type=float, default=1.5, metavar="M_PER_S", help="AGV top speed (default 1.5, RAWSim-O)")
+    q.add_argument("--accel", type=float, default=1.0, metavar="M_PER_S2", help="acceleration and braking (default 1.0)")
+    q.add_argument("--turn-rate", type=float, default=144.0, metavar="DEG_PER_S", help="rotation speed (default 144)")
+    q.add_argument("--cell-size", type=float, default=1.0, metavar="M", help="metres per grid cell (default 1.0)")
     q.set_defaults(func=_cmd_plan)
     return p
 

@@ -18,7 +18,7 @@ Settings (:data:`SETTINGS`)
 Planners (:data:`PLANNERS`)
     A* (the AGV stops at every turn of the cell path), the paper's improved A* (its line-of-sight
     test and Fig. 7 loop), the improved A* with the safe test, Theta*, the taut path and the
-    any-angle optimum (when those planners are installed), the ant colony (20x20 maps only,
+    any-angle optimum (``"safe"`` line of sight for Theta*), the ant colony (20x20 maps only,
     :data:`ACO_SEEDS`), and the fastest grid path and its time-aware key points.
 
 Two cached sweeps, written only by ``python -m agvpaper reproduce --rerun``:
@@ -45,19 +45,12 @@ from ..planning.keypoints import improved_astar
 from ..planning.metrics import path_metrics
 from ..planning.motion import MotionModel, time_breakdown
 from ..planning.rotation import turn_instructions
+from ..planning.taut import taut_path
+from ..planning.theta_star import theta_star
 from .locations import maps_dir, movingai_dir, results_dir
 from .registry import save_table
 from .reported import queries as paper_queries
 from .variants import VARIANTS
-
-try:  # Theta* and the taut path: optional planners of agvpaper.planning
-    from ..planning.theta_star import theta_star
-except ImportError:  # pragma: no cover - depends on the installed version
-    theta_star = None
-try:
-    from ..planning.taut import taut_path
-except ImportError:  # pragma: no cover
-    taut_path = None
 
 __all__ = [
     "MODEL", "SETTINGS", "PLANNERS", "ACO_SEEDS", "QUERIES_PER_MAP", "TURN_RATES", "ACCELS", "SENSITIVITY_MAPS",
@@ -126,7 +119,13 @@ def study_maps(groups=("paper", "warehouse", "benchmark")) -> list[StudyMap]:
 
 
 def points_text(points) -> str:
-    """Points as ``"x,y;x,y;..."`` (exact for the cell centres and corners of the planners)."""
+    """Points as ``"x,y;x,y;..."`` (exact for the cell centres and corners of the planners).
+
+    >>> points_text([(4.5, 4.5), (18.0, 7.0)])
+    '4.5,4.5;18,7'
+    >>> parse_points(points_text([(4.5, 4.5), (18.0, 7.0)]))
+    [(4.5, 4.5), (18.0, 7.0)]
+    """
     return ";".join(f"{float(x):.10g},{float(y):.10g}" for x, y in points)
 
 
@@ -167,11 +166,8 @@ def _grid_planners(grid, s, t, setting, query, model):
 
 
 def _any_angle_planners(grid, s, t):
-    out = []
-    for name, fn in (("theta", theta_star), ("taut", taut_path), ("optimum", any_angle_optimum)):
-        if fn is not None:
-            out.append((name, -1, fn(grid, s, t).points))
-    return out
+    return [(name, -1, fn(grid, s, t).points)
+            for name, fn in (("theta", theta_star), ("taut", taut_path), ("optimum", any_angle_optimum))]
 
 
 def query_paths(grid: GridMap, start, goal, query: str = "", *, settings=("common",), model: MotionModel = MODEL):
@@ -183,6 +179,12 @@ def query_paths(grid: GridMap, start, goal, query: str = "", *, settings=("commo
 
     ``query`` names a paper query (``"q1"``, ``"q2"``) for the ``"table2"`` setting. Times are
     those of ``model`` (:func:`agvpaper.planning.motion.time_breakdown`).
+
+    >>> from agvpaper import GridMap
+    >>> rows = query_paths(GridMap.empty(7, 3), (0, 0), (6, 2))
+    >>> [(r["planner"], r["turns"], round(r["time_s"], 3)) for r in rows][:5]  # doctest: +NORMALIZE_WHITESPACE
+    [('astar', 3, 11.351), ('improved', 0, 5.716), ('improved-safe', 0, 5.716), ('fastest', 1, 7.865),
+     ('fastest-smoothed', 0, 5.716)]
     """
     rows = []
     for setting in settings:

@@ -232,8 +232,9 @@ def fig_time_shares(summary=None):
         g = s[s.group == group]
         x = np.arange(len(g))
         bottom = np.zeros(len(g))
-        for part, colour, name in (("cruise_share", "0.75", "cruising"), ("accel_share", "tab:orange", "speeding up / braking"),
-                                   ("rotate_share", "tab:red", "rotating")):
+        parts = (("cruise_share", "0.75", "cruising"), ("accel_share", "tab:orange", "speeding up / braking"),
+                 ("rotate_share", "tab:red", "rotating"))
+        for part, colour, name in parts:
             h = (g[part] * g.time_s).to_numpy()
             ax.bar(x, h, bottom=bottom, color=colour, label=name, width=0.7)
             bottom += h

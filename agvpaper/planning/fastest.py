@@ -1,0 +1,361 @@
+"""The grid path of least AGV operation time (not least length), and its key-point smoothing.
+
+A* minimises length; the AGV's time (:mod:`agvpaper.planning.motion`) also pays for every stop
+and rotation, and a straight run's time is not the sum of per-cell times (the rest-to-rest
+trapezoid ``t(L)`` is concave in ``L``). :func:`fastest_path` finds, exactly, the 8-connected
+(or 4-connected) grid path whose :func:`~agvpaper.planning.motion.operation_time` is least.
+
+How it stays exact
+------------------
+The search runs over states ``(cell, heading)``, the heading being the direction of the last
+run (the start has none). An *edge* is one whole straight run: from ``(c, d_prev)`` the AGV
+rotates to a direction ``d`` and drives ``k >= 1`` cells along it (each step a legal A* move:
+free cells, no corner cutting unless allowed), reaching ``(c + k d, d)``. Its cost is
+``rotation(d_prev -> d) + t(k |d|)``, both computed for the whole run, so no per-cell split of
+the trapezoid is ever made. Every grid path is a sequence of maximal runs, i.e. one edge
+sequence whose cost is exactly its operation time, so the least-cost edge sequence is the
+fastest path. Two kinds of edge are left out because they can never help: continuing in the
+same direction (``t`` is subadditive, ``t(a) + t(b) >= t(a + b)``, so one longer run is never
+slower) and reversing (it revisits a cell; cutting the loop out never costs time, as ``t`` is
+increasing and rotation angles obey the triangle inequality). The heuristic is ``t`` of the
+octile distance to the goal: the remaining path is at least that long, and ``t`` is
+increasing and subadditive, so it is admissible and consistent and the first goal state
+popped is optimal. Ties are broken first-in first-out, in :data:`~agvpaper.planning.astar.DIRECTIONS`
+order, so the result is deterministic.
+
+The key-point pass then walks the path's stop points like the paper's Fig. 7 loop, deleting
+``P(i+1)`` when ``P(i) -> P(i+2)`` has line of sight *and* the deletion lowers the operation
+time (a shortcut that saves length but adds rotation is refused).
+"""
+
+from __future__ import annotations
+
+import heapq
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import InvalidQueryError, NoPathError
+from ..grid import Cell, GridMap
+from ._jit import jit
+from .astar import DIRECTIONS
+from .geometry import check_line_of_sight_mode, line_of_sight
+from .metrics import path_metrics
+from .motion import MotionModel, _check_model, operation_time
+from .rotation import turn_instructions
+
+__all__ = ["fastest_path", "FastestResult", "smooth_for_time"]
+
+SQRT2 = math.sqrt(2.0)
+
+
+@jit(inline="always")
+def _t(L, v, a):
+    if L <= 0.0:
+        return 0.0
+    if L >= v * v / a:
+        return L / v + v / a
+    return 2.0 * math.sqrt(L / a)
+
+
+@jit
+def _search(blocked, sx, sy, gx, gy, ddx, ddy, corner_cutting, rot, t_str, t_diag, v, a, cell):
+    """Dijkstra/A* over (cell, heading) with whole straight runs as edges.
+
+    States are ``(y * W + x) * nd + d``; the start (no heading) is the extra state ``H*W*nd``.
+    ``rot[d_prev, d]`` is the rotation time (row ``nd`` for the start), ``t_str[k]`` and
+    ``t_diag[k]`` the run times of ``k`` straight or diagonal steps. Returns
+    ``(goal_state, dist, parent, expanded)``; ``goal_state = -1`` if the goal is unreachable.
+    """
+    H, W = blocked.shape
+    nd = ddx.shape[0]
+    start = H * W * nd
+    dist = np.full(start + 1, np.inf)
+    parent = np.full(start + 1, -1, dtype=np.int64)
+    closed = np.zeros(start + 1, dtype=np.bool_)
+    dist[start] = 0.0
+    heap = [(0.0, np.int64(0), np.int64(start))]
+    counter = 1
+    expanded = 0
+    while len(heap) > 0:
+        f, _, s = heapq.heappop(heap)
+        if closed[s]:
+            continue
+        closed[s] = True
+        expanded += 1
+        if s == start:
+            cx, cy, dprev = sx, sy, nd
+        else:
+            c = s // nd
+            dprev = s % nd
+            cx, cy = c % W, c // W
+        if cx == gx and cy == gy:
+            return s, dist, parent, expanded
+        gs = dist[s]
+        for d in range(nd):
+            if d == dprev:
+                continue
+            if dprev < nd and ddx[d] == -ddx[dprev] and ddy[d] == -ddy[dprev]:
+                continue
+            diag = ddx[d] != 0 and ddy[d] != 0
+            r = rot[dprev, d]
+            x, y, k = cx, cy, 0
+            while True:
+                nx, ny = x + ddx[d], y + ddy[d]
+                if nx < 0 or ny < 0 or nx >= W or ny >= H or blocked[ny, nx]:
+                    break
+                if diag and not corner_cutting and (blocked[y, nx] or blocked[ny, x]):
+                    break
+                k += 1
+                x, y = nx, ny
+                ns = (ny * W + nx) * nd + d
+                if closed[ns]:
+                    continue
+                cost = gs + r + (t_diag[k] if diag else t_str[k])
+                if cost < dist[ns]:
+                    dist[ns] = cost
+                    parent[ns] = s
+                    hx, hy = abs(nx - gx), abs(ny - gy)
+                    lo, hi = min(hx, hy), max(hx, hy)
+                    h = _t(((hi - lo) + SQRT2 * lo) * cell, v, a)
+                    heapq.heappush(heap, (cost + h, np.int64(counter), np.int64(ns)))
+                    counter += 1
+    return np.int64(-1), dist, parent, expanded
+
+
+@dataclass(frozen=True)
+class FastestResult:
+    """What :func:`fastest_path` returns.
+
+    Attributes
+    ----------
+    path : list of (x, y)
+        The fastest 8-connected (or 4-connected) grid path, cells from start to goal.
+    time_s : float
+        Its operation time (:func:`~agvpaper.planning.motion.operation_time`).
+    length : float
+        Its length (grid units).
+    key_points : list of (x, y)
+        The stop points after the time-aware key-point pass (cells).
+    smoothed_time_s : float
+        Operation time of the key-point polyline (``<= time_s``).
+    smoothed_length : float
+        Length of the key-point polyline.
+    expanded : int
+        ``(cell, heading)`` states settled by the search.
+    model : MotionModel
+        The motion model used.
+    """
+
+    path: list[Cell]
+    time_s: float
+    length: float
+    key_points: list[Cell]
+    smoothed_time_s: float
+    smoothed_length: float
+    expanded: int
+    model: MotionModel
+
+    @property
+    def key_point_centres(self) -> list[tuple[float, float]]:
+        """The key points as cell centres ``(x + 0.5, y + 0.5)`` in paper units."""
+        return [(x + 0.5, y + 0.5) for x, y in self.key_points]
+
+
+def _stops(points: list[Cell]) -> list[Cell]:
+    """Start, inflection points and end (collinear vertices dropped)."""
+    if len(points) <= 2:
+        return list(points)
+    idx = [0] + [t.index for t in turn_instructions(points)] + [len(points) - 1]
+    return [points[i] for i in idx]
+
+
+def _remove_loops(path: list[Cell]) -> list[Cell]:
+    """Cut out every loop (a cell visited twice); never slower, see the module docstring."""
+    out: list[Cell] = []
+    seen: dict[Cell, int] = {}
+    for c in path:
+        if c in seen:
+            k = seen[c]
+            for d in out[k + 1:]:
+                del seen[d]
+            del out[k + 1:]
+        else:
+            seen[c] = len(out)
+            out.append(c)
+    return out
+
+
+def smooth_for_time(grid: GridMap, path, model: MotionModel | None = None, *, line_of_sight_mode: str = "safe",
+                    initial_heading_deg: float | None = None) -> list[Cell]:
+    """Key-point pass that takes a shortcut ``P(i) -> P(i+2)`` only when it lowers the time.
+
+    Parameters
+    ----------
+    grid : GridMap
+    path : sequence of (x, y)
+        Cells (usually a grid path); its stop points are the starting key points.
+    model : MotionModel, optional
+    line_of_sight_mode : {"safe", "paper"}
+        The obstacle test of :func:`agvpaper.planning.geometry.line_of_sight`.
+    initial_heading_deg : float, optional
+        Passed to :func:`~agvpaper.planning.motion.operation_time`.
+
+    Returns
+    -------
+    list of (x, y)
+        Key points (cells); their operation time is never above that of ``path``. After a
+        deletion the loop steps back one point, so a shortcut made possible by it is tried.
+
+    Examples
+    --------
+    >>> from agvpaper import GridMap
+    >>> g = GridMap.empty(5, 5)
+    >>> smooth_for_time(g, [(0, 0), (4, 0), (4, 4)])        # the diagonal saves time
+    [(0, 0), (4, 4)]
+    """
+    model = _check_model(model)
+    check_line_of_sight_mode(line_of_sight_mode)
+    pts = _stops([tuple(int(v) for v in c) for c in path])
+    cur = operation_time(pts, model, initial_heading_deg=initial_heading_deg)
+    i = 0
+    while i + 2 < len(pts):
+        if line_of_sight(grid, pts[i], pts[i + 2], line_of_sight_mode):
+            cand = pts[: i + 1] + pts[i + 2:]
+            t = operation_time(cand, model, initial_heading_deg=initial_heading_deg)
+            if t < cur - 1e-9:
+                pts, cur = cand, t
+                i = max(i - 1, 0)
+                continue
+        i += 1
+    return _stops(pts)
+
+
+def _rotation_table(ddx, ddy, initial_heading_deg, model: MotionModel) -> np.ndarray:
+    nd = len(ddx)
+    head = [math.degrees(math.atan2(ddy[d], ddx[d])) for d in range(nd)]
+    rot = np.zeros((nd + 1, nd))
+    for i in range(nd + 1):
+        for j in range(nd):
+            if i == nd and initial_heading_deg is None:
+                continue
+            h0 = float(initial_heading_deg) if i == nd else head[i]
+            delta = abs((head[j] - h0 + 180.0) % 360.0 - 180.0)
+            rot[i, j] = model.rotation_time(round(delta, 9))
+    return rot
+
+
+def _run_cells(c0: Cell, c1: Cell, dx: int, dy: int) -> list[Cell]:
+    k = max(abs(c1[0] - c0[0]), abs(c1[1] - c0[1]))
+    return [(c0[0] + dx * i, c0[1] + dy * i) for i in range(1, k + 1)]
+
+
+def _check_search_options(grid, connectivity, corner_cutting, initial_heading_deg):
+    if not isinstance(grid, GridMap):
+        raise InvalidQueryError(f"grid must be a GridMap, got {type(grid).__name__}")
+    if isinstance(connectivity, bool) or connectivity not in (4, 8):
+        raise InvalidQueryError(f"connectivity must be 4 or 8, got {connectivity!r}")
+    if not isinstance(corner_cutting, (bool, np.bool_)):
+        raise InvalidQueryError(f"corner_cutting must be a bool, got {corner_cutting!r}")
+    if initial_heading_deg is not None:
+        h = initial_heading_deg
+        if isinstance(h, (bool, np.bool_)) or not isinstance(h, (int, float, np.number)) or not math.isfinite(float(h)):
+            raise InvalidQueryError(f"initial_heading_deg must be a finite number or None, got {initial_heading_deg!r}")
+
+
+def fastest_path(grid: GridMap, start, goal, model: MotionModel | None = None, *, connectivity: int = 8,
+                 corner_cutting: bool = False, line_of_sight: str = "safe",
+                 initial_heading_deg: float | None = None) -> FastestResult:
+    """The grid path of least AGV operation time, exactly, and its time-aware key points.
+
+    Parameters
+    ----------
+    grid : GridMap
+    start, goal : (x, y)
+        Free cells.
+    model : MotionModel, optional
+        Default ``MotionModel()`` (RAWSim-O's parameters).
+    connectivity : {8, 4}
+        As :func:`agvpaper.planning.astar.astar`.
+    corner_cutting : bool, default False
+        As :func:`agvpaper.planning.astar.astar`: whether a diagonal step may pass an obstacle corner.
+    line_of_sight : {"safe", "paper"}
+        Obstacle test of the key-point pass (:func:`smooth_for_time`).
+    initial_heading_deg : float, optional
+        The AGV's heading at the start (degrees, ``atan2`` convention in the map's numbers);
+        None (default) leaves it free, as :func:`~agvpaper.planning.motion.operation_time`.
+
+    Returns
+    -------
+    FastestResult
+        ``path``, ``time_s``, ``length``, ``key_points`` (and ``key_point_centres``),
+        ``smoothed_time_s``, ``smoothed_length``, ``expanded``, ``model``.
+
+    Raises
+    ------
+    InvalidQueryError
+        Bad grid, cells or options.
+    NoPathError
+        If the goal cannot be reached.
+
+    Examples
+    --------
+    >>> from agvpaper import GridMap, astar
+    >>> from agvpaper.planning.motion import operation_time
+    >>> g = GridMap.empty(7, 3)
+    >>> a = astar(g, (0, 0), (6, 2))
+    >>> a.path                                   # shortest, but three stops
+    [(0, 0), (1, 0), (2, 0), (3, 1), (4, 1), (5, 1), (6, 2)]
+    >>> r = fastest_path(g, (0, 0), (6, 2))
+    >>> r.path                                   # as short, one stop
+    [(0, 0), (1, 0), (2, 0), (3, 0), (4, 0), (5, 1), (6, 2)]
+    >>> round(operation_time(a.path), 3), round(r.time_s, 3)
+    (11.351, 7.865)
+    >>> r.key_points, round(r.smoothed_time_s, 3)  # the key-point pass: one straight run
+    ([(0, 0), (6, 2)], 5.716)
+
+    References
+    ----------
+    .. [1] M. Merschformann, L. Xie, H. Li, "RAWSim-O: A Simulation Framework for Robotic
+       Mobile Fulfillment Systems", Logistics Research 11(8), 2018 (the default motion model).
+    """
+    model = _check_model(model)
+    _check_search_options(grid, connectivity, corner_cutting, initial_heading_deg)
+    check_line_of_sight_mode(line_of_sight)
+    s = grid.check_free_cell(start, "start")
+    t = grid.check_free_cell(goal, "goal")
+    dirs = DIRECTIONS if connectivity == 8 else DIRECTIONS[:4]
+    ddx = np.array([d[0] for d in dirs], dtype=np.int64)
+    ddy = np.array([d[1] for d in dirs], dtype=np.int64)
+    kmax = max(grid.width, grid.height) + 1
+    t_str = np.array([model.run_time(k) for k in range(kmax)])
+    t_diag = np.array([model.run_time(k * SQRT2) for k in range(kmax)])
+    rot = _rotation_table(ddx.tolist(), ddy.tolist(), initial_heading_deg, model)
+    goal_state, _, parent, expanded = _search(grid.blocked, s[0], s[1], t[0], t[1], ddx, ddy, bool(corner_cutting),
+                                              rot, t_str, t_diag, model.speed_mps, model.accel_mps2, model.cell_size_m)
+    if goal_state < 0:
+        raise NoPathError(f"no path from start {s} to goal {t}: the goal is not reachable "
+                          f"({connectivity}-connected, corner_cutting={bool(corner_cutting)})")
+    nd, W, virtual = len(dirs), grid.width, grid.width * grid.height * len(dirs)
+    runs = []
+    state = int(goal_state)
+    while state != virtual:
+        c = state // nd
+        runs.append(((c % W, c // W), state % nd))
+        state = int(parent[state])
+    path = [s]
+    for cell, d in reversed(runs):
+        path += _run_cells(path[-1], cell, int(ddx[d]), int(ddy[d]))
+    path = _remove_loops(path)
+    keys = smooth_for_time(grid, path, model, line_of_sight_mode=line_of_sight, initial_heading_deg=initial_heading_deg)
+    return FastestResult(
+        path=path,
+        time_s=operation_time(path, model, initial_heading_deg=initial_heading_deg),
+        length=path_metrics(path).length,
+        key_points=keys,
+        smoothed_time_s=operation_time(keys, model, initial_heading_deg=initial_heading_deg),
+        smoothed_length=path_metrics(keys).length,
+        expanded=int(expanded),
+        model=model,
+    )

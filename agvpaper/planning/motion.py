@@ -1,0 +1,332 @@
+"""AGV operation time: a motion model, the motion commands of a path, and their durations.
+
+The paper promises "shorter operation time" and says why turns matter: at each inflection point
+the AGV slows down, stops and rotates (Sec. 3.3). It never measures the time; this module does.
+
+The motion model
+----------------
+The AGV drives every straight segment *from rest to rest* with a trapezoidal speed profile
+(maximum speed ``v``, acceleration and deceleration ``a``). A run of ``L`` metres takes
+
+* ``L / v + v / a`` when ``L >= v**2 / a`` (it reaches ``v``), else
+* ``2 * sqrt(L / a)`` (a triangular profile: it brakes before reaching ``v``).
+
+At each inflection point it stops and rotates on the spot by the heading change ``theta``
+(0-180 degrees, Eq. 18) in ``theta / turn_rate`` seconds. Collinear vertices are not stops: a
+straight line through several points is one run. The heading at the start and at the end is
+free (no initial or final rotation) unless ``initial_heading_deg`` is given.
+
+The default parameters are those of RAWSim-O [1]_, an open simulator of robotic mobile
+fulfilment warehouses: maximum speed 1.5 m/s, acceleration 1 m/s^2, 2.5 s per full turn
+(144 degrees/s); one grid cell is 1 m.
+
+Inflection points and turn directions are those of :func:`agvpaper.planning.rotation.turn_instructions`
+(the same rule as :func:`agvpaper.planning.metrics.path_metrics`), so a path's rotation commands
+agree with its turn instructions one for one.
+
+References
+----------
+.. [1] M. Merschformann, L. Xie, H. Li, "RAWSim-O: A Simulation Framework for Robotic Mobile
+   Fulfillment Systems", Logistics Research 11(8), 2018.
+
+Examples
+--------
+>>> m = MotionModel()
+>>> m.run_time(3.0)                  # 3 m >= v^2/a = 2.25 m: 3/1.5 + 1.5/1
+3.5
+>>> m.run_time(1.0)                  # triangular profile: 2 sqrt(1/1)
+2.0
+>>> operation_time([(0, 0), (3, 0), (3, 3)], m)     # two runs of 3 m and a 90-degree turn
+7.625
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Sequence
+
+import numpy as np
+
+from ..errors import InvalidQueryError
+from .rotation import CCW, CW, turn_instructions
+
+__all__ = ["MotionModel", "Command", "operation_time", "motion_commands", "time_breakdown", "COMMAND_KINDS"]
+
+#: The kinds of :class:`Command`.
+COMMAND_KINDS = ("rotate", "move")
+
+
+def _positive(value, name: str) -> float:
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, float, np.integer, np.floating)):
+        raise InvalidQueryError(f"{name} must be a positive number, got {value!r}")
+    v = float(value)
+    if not (math.isfinite(v) and v > 0):
+        raise InvalidQueryError(f"{name} must be a positive finite number, got {value!r}")
+    return v
+
+
+@dataclass(frozen=True)
+class MotionModel:
+    """How fast the AGV drives and turns (defaults: RAWSim-O [1]_).
+
+    Attributes
+    ----------
+    speed_mps : float
+        Maximum speed ``v`` (m/s).
+    accel_mps2 : float
+        Acceleration and deceleration ``a`` (m/s^2).
+    turn_rate_dps : float
+        Rotation speed on the spot (degrees/s).
+    cell_size_m : float
+        Length of one grid unit (metres); path coordinates are multiplied by it.
+
+    Raises
+    ------
+    InvalidQueryError
+        If a field is not a positive finite number (booleans refused).
+
+    References
+    ----------
+    .. [1] M. Merschformann, L. Xie, H. Li, "RAWSim-O: A Simulation Framework for Robotic
+       Mobile Fulfillment Systems", Logistics Research 11(8), 2018.
+
+    Examples
+    --------
+    >>> MotionModel(turn_rate_dps=72).rotation_time(90)
+    1.25
+    >>> MotionModel(speed_mps=0)
+    Traceback (most recent call last):
+    ...
+    agvpaper.errors.InvalidQueryError: speed_mps must be a positive finite number, got 0
+    """
+
+    speed_mps: float = 1.5
+    accel_mps2: float = 1.0
+    turn_rate_dps: float = 144.0
+    cell_size_m: float = 1.0
+
+    def __post_init__(self):
+        for name in ("speed_mps", "accel_mps2", "turn_rate_dps", "cell_size_m"):
+            object.__setattr__(self, name, _positive(getattr(self, name), name))
+
+    def run_time(self, length: float) -> float:
+        """Seconds to drive ``length`` grid units straight, from rest to rest (trapezoid)."""
+        L = float(length) * self.cell_size_m
+        v, a = self.speed_mps, self.accel_mps2
+        if L <= 0:
+            return 0.0
+        if L >= v * v / a:
+            return L / v + v / a
+        return 2.0 * math.sqrt(L / a)
+
+    def accel_time(self, length: float) -> float:
+        """The part of :meth:`run_time` spent above the cruise time ``L / v`` (speeding up and
+        braking): ``v / a`` on a trapezoid, ``2 sqrt(L/a) - L/v`` on a triangle."""
+        return self.run_time(length) - float(length) * self.cell_size_m / self.speed_mps
+
+    def rotation_time(self, angle_deg: float) -> float:
+        """Seconds to rotate on the spot by ``|angle_deg|`` degrees."""
+        return abs(float(angle_deg)) / self.turn_rate_dps
+
+    def as_dict(self) -> dict:
+        """The four fields as a plain dict (for JSON output and tables)."""
+        return {"speed_mps": self.speed_mps, "accel_mps2": self.accel_mps2,
+                "turn_rate_dps": self.turn_rate_dps, "cell_size_m": self.cell_size_m}
+
+
+@dataclass(frozen=True)
+class Command:
+    """One motion command: rotate on the spot, or drive straight from rest to rest.
+
+    Attributes
+    ----------
+    kind : {"rotate", "move"}
+    amount : float
+        Degrees for ``"rotate"`` (signed, counterclockwise positive, as drawn: the sign of
+        :attr:`agvpaper.planning.rotation.Turn.signed_angle_deg`); metres for ``"move"``.
+    duration_s : float
+        Seconds, by the motion model.
+    direction : str or None
+        ``"clockwise"`` or ``"counterclockwise"`` for a rotation (that of
+        :func:`~agvpaper.planning.rotation.turn_instructions` at the same point); None for a move.
+    start : tuple of float
+        Where the command begins (path units).
+    end : tuple of float or None
+        Where a move ends (None for a rotation).
+    """
+
+    kind: str
+    amount: float
+    duration_s: float
+    direction: str | None = None
+    start: tuple[float, float] = (0.0, 0.0)
+    end: tuple[float, float] | None = None
+
+    def as_dict(self) -> dict:
+        """The command as a plain dict (for JSON output)."""
+        return {"kind": self.kind, "amount": self.amount, "direction": self.direction,
+                "duration_s": self.duration_s, "start": list(self.start),
+                "end": None if self.end is None else list(self.end)}
+
+
+def _check_model(model) -> MotionModel:
+    if model is None:
+        return MotionModel()
+    if not isinstance(model, MotionModel):
+        raise InvalidQueryError(f"model must be a MotionModel, got {type(model).__name__}")
+    return model
+
+
+def _initial_rotation(heading_deg, u, y_up: bool):
+    """Signed (as drawn) rotation from ``heading_deg`` to the direction of vector ``u``."""
+    try:
+        h0 = float(heading_deg)
+    except (TypeError, ValueError):
+        raise InvalidQueryError(f"initial_heading_deg must be a number, got {heading_deg!r}") from None
+    if isinstance(heading_deg, (bool, np.bool_)) or not math.isfinite(h0):
+        raise InvalidQueryError(f"initial_heading_deg must be a finite number, got {heading_deg!r}")
+    h1 = math.degrees(math.atan2(u[1] + 0.0, u[0] + 0.0))
+    delta = (h1 - h0) % 360.0                      # counterclockwise in the numbers, [0, 360)
+    if delta > 180.0:
+        delta -= 360.0
+    if abs(delta) < 1e-9:
+        return None
+    if abs(abs(delta) - 180.0) < 1e-9:
+        return 180.0, CCW                          # a reversal: the turn_instructions default
+    signed = delta if y_up else -delta
+    return signed, (CCW if signed > 0 else CW)
+
+
+def motion_commands(points: Sequence[Sequence[float]], model: MotionModel | None = None, *,
+                    initial_heading_deg: float | None = None, y_up: bool = True) -> list[Command]:
+    """The rotate and move commands that drive the AGV along ``points``.
+
+    Parameters
+    ----------
+    points : sequence of (x, y)
+        The path (cells, cell centres or any polyline, in grid units). Repeated consecutive
+        points are skipped; collinear vertices are not stops.
+    model : MotionModel, optional
+        The motion model (default: ``MotionModel()``, RAWSim-O's parameters).
+    initial_heading_deg : float, optional
+        The AGV's heading at the start (degrees, counterclockwise from +x in the path's own
+        numbers, as ``atan2``). If given, the first command rotates from it to the first run;
+        if None the start heading is free.
+    y_up : bool, default True
+        Whether y points up when the path is drawn (paper maps) or down (Moving AI maps): it
+        decides the *words* clockwise/counterclockwise and the sign of ``amount``, exactly as in
+        :func:`~agvpaper.planning.rotation.turn_instructions`.
+
+    Returns
+    -------
+    list of Command
+        Alternating moves and rotations (a rotation at every inflection point); empty for a path
+        of one point. The durations add up to :func:`operation_time`.
+
+    Raises
+    ------
+    InvalidQueryError
+        Points that are not finite ``(x, y)`` pairs, a bad model or heading.
+
+    Examples
+    --------
+    >>> cmds = motion_commands([(0, 0), (1, 0), (2, 0), (2, 2)])
+    >>> [(c.kind, c.amount, c.direction) for c in cmds]
+    [('move', 2.0, None), ('rotate', 90.0, 'counterclockwise'), ('move', 2.0, None)]
+    >>> [round(c.duration_s, 4) for c in cmds]      # 2 m < v^2/a: triangles, 2 sqrt(2) s
+    [2.8284, 0.625, 2.8284]
+    >>> [(c.kind, c.amount) for c in motion_commands([(0, 0), (0, 1)], initial_heading_deg=0)]
+    [('rotate', 90.0), ('move', 1.0)]
+    """
+    model = _check_model(model)
+    if not isinstance(y_up, (bool, np.bool_)):
+        raise InvalidQueryError(f"y_up must be a bool, got {y_up!r}")
+    turns = turn_instructions(points, y_up=bool(y_up))          # validates the points
+    pts = [tuple(float(v) for v in p) for p in np.asarray(points, dtype=float).tolist()]
+    turn_at = {t.index: t for t in turns}
+    stops = [0] + [t.index for t in turns] + [len(pts) - 1]
+    cmds: list[Command] = []
+    first = next((i for i in range(1, len(pts)) if pts[i] != pts[0]), None)
+    if first is None:
+        return cmds
+    if initial_heading_deg is not None:
+        rot = _initial_rotation(initial_heading_deg, (pts[first][0] - pts[0][0], pts[first][1] - pts[0][1]), bool(y_up))
+        if rot is not None:
+            cmds.append(Command("rotate", rot[0], model.rotation_time(rot[0]), rot[1], pts[0], None))
+    for a, b in zip(stops, stops[1:]):
+        length = sum(math.hypot(pts[k + 1][0] - pts[k][0], pts[k + 1][1] - pts[k][1]) for k in range(a, b))
+        if length > 0:
+            cmds.append(Command("move", length * model.cell_size_m, model.run_time(length), None, pts[a], pts[b]))
+        t = turn_at.get(b)
+        if t is not None:
+            signed = t.signed_angle_deg
+            cmds.append(Command("rotate", signed, model.rotation_time(signed), t.direction, pts[b], None))
+    return cmds
+
+
+def operation_time(points: Sequence[Sequence[float]], model: MotionModel | None = None, *,
+                   initial_heading_deg: float | None = None) -> float:
+    """Seconds the AGV needs to drive ``points``: the sum of its :func:`motion_commands`.
+
+    Parameters
+    ----------
+    points : sequence of (x, y)
+        The path in grid units (cells and cell centres give the same time).
+    model : MotionModel, optional
+        Default ``MotionModel()`` (RAWSim-O's parameters).
+    initial_heading_deg : float, optional
+        Heading at the start; None (default) leaves it free.
+
+    Returns
+    -------
+    float
+        Rest-to-rest run times plus rotation times, added in path order (exactly the sum of the
+        commands' ``duration_s``).
+
+    Raises
+    ------
+    InvalidQueryError
+        As :func:`motion_commands`.
+
+    Examples
+    --------
+    >>> operation_time([(4, 4)])
+    0.0
+    >>> operation_time([(0, 0), (2, 2)], MotionModel(cell_size_m=0.5))     # 1.414 m, triangle
+    2.378414230005442
+    """
+    total = 0.0
+    for c in motion_commands(points, model, initial_heading_deg=initial_heading_deg):
+        total += c.duration_s
+    return total
+
+
+def time_breakdown(points: Sequence[Sequence[float]], model: MotionModel | None = None) -> dict:
+    """Operation time split into cruising (``L / v``), speeding up and braking, and rotating.
+
+    Returns
+    -------
+    dict
+        ``time_s``, ``cruise_s``, ``accel_s``, ``rotate_s`` (``cruise_s + accel_s + rotate_s
+        == time_s`` to rounding), ``stops`` (runs), ``rotation_deg`` (total absolute rotation).
+
+    Examples
+    --------
+    >>> b = time_breakdown([(0, 0), (3, 0), (3, 3)])
+    >>> b["cruise_s"], b["accel_s"], b["rotate_s"], b["stops"]
+    (4.0, 3.0, 0.625, 2)
+    """
+    model = _check_model(model)
+    cmds = motion_commands(points, model)
+    moves = [c for c in cmds if c.kind == "move"]
+    cruise = sum(c.amount / model.speed_mps for c in moves)
+    rot = [c for c in cmds if c.kind == "rotate"]
+    return {
+        "time_s": operation_time(points, model),
+        "cruise_s": cruise,
+        "accel_s": sum(c.duration_s for c in moves) - cruise,
+        "rotate_s": sum(c.duration_s for c in rot),
+        "stops": len(moves),
+        "rotation_deg": sum(abs(c.amount) for c in rot),
+    }

@@ -1,0 +1,79 @@
+import json
+
+import pytest
+
+from agvpaper import read_map, turn_instructions
+from agvpaper.__main__ import main
+from agvpaper.paper.locations import maps_dir
+from agvpaper.planning.fastest import fastest_path
+from agvpaper.planning.motion import MotionModel, operation_time
+
+MAP = str(maps_dir() / "canonical_aco_20x20_bottom.txt")
+Q2 = ["--start", "12", "1", "--goal", "0", "17"]
+
+
+def _json(capsys, *extra):
+    assert main(["plan", MAP, *Q2, "--json", *extra]) == 0
+    return json.loads(capsys.readouterr().out)
+
+
+@pytest.mark.parametrize("flag, planner", [(None, "astar"), ("--improved", "improved"), ("--fastest", "fastest")])
+def test_json_is_one_object_with_commands_adding_up(capsys, flag, planner):
+    out = _json(capsys, *([flag] if flag else []))
+    assert out["planner"] == planner
+    for key in ("key_points", "turn_instructions", "commands", "operation_time_s", "length", "turns", "model"):
+        assert key in out
+    assert sum(c["duration_s"] for c in out["commands"]) == pytest.approx(out["operation_time_s"], abs=1e-12)
+    rotations = [c for c in out["commands"] if c["kind"] == "rotate"]
+    assert [c["direction"] for c in rotations] == [t["direction"] for t in out["turn_instructions"]]
+    assert len(out["turn_instructions"]) == out["turns"]
+    assert out["key_points"][0] == [12.5, 1.5] and out["key_points"][-1] == [0.5, 17.5]
+    assert out["model"] == {"speed_mps": 1.5, "accel_mps2": 1.0, "turn_rate_dps": 144.0, "cell_size_m": 1.0}
+
+
+def test_json_fastest_matches_the_library(capsys):
+    out = _json(capsys, "--fastest")
+    r = fastest_path(read_map(MAP), (12, 1), (0, 17))
+    assert out["operation_time_s"] == pytest.approx(r.smoothed_time_s)
+    assert out["grid_path"]["operation_time_s"] == pytest.approx(r.time_s)
+    assert out["cells"] == [list(c) for c in r.path]
+
+
+def test_astar_json_stops_at_every_turn(capsys):
+    out = _json(capsys)
+    cells = [tuple(c) for c in out["cells"]]
+    assert out["turns"] == len(turn_instructions(cells)) == out["grid_path"]["turns"]
+    assert out["operation_time_s"] == pytest.approx(operation_time(cells))
+
+
+def test_model_options_change_the_time(capsys):
+    base = _json(capsys, "--improved")
+    slow = _json(capsys, "--improved", "--speed", "1", "--accel", "0.5", "--turn-rate", "72", "--cell-size", "2")
+    assert slow["model"] == {"speed_mps": 1.0, "accel_mps2": 0.5, "turn_rate_dps": 72.0, "cell_size_m": 2.0}
+    pts = [tuple(p) for p in base["key_points"]]
+    assert slow["operation_time_s"] == pytest.approx(operation_time(pts, MotionModel(1.0, 0.5, 72.0, 2.0)))
+    assert slow["operation_time_s"] > base["operation_time_s"]
+    assert [c["amount"] for c in slow["commands"] if c["kind"] == "move"] == pytest.approx(
+        [2 * c["amount"] for c in base["commands"] if c["kind"] == "move"])
+
+
+def test_text_output_gives_the_time(capsys):
+    assert main(["plan", MAP, *Q2, "--fastest"]) == 0
+    out = capsys.readouterr().out
+    assert out.startswith("fastest path") and "operation time:" in out
+
+
+@pytest.mark.parametrize("argv, fragment", [(["--speed", "0"], "speed_mps must be a positive"),
+                                            (["--turn-rate", "-1"], "turn_rate_dps must be a positive"),
+                                            (["--cell-size", "nan"], "cell_size_m must be a positive")])
+def test_bad_model_is_one_line_exit_2(capsys, argv, fragment):
+    assert main(["plan", MAP, *Q2, "--json", *argv]) == 2
+    err = capsys.readouterr().err
+    assert fragment in err and err.count("\n") == 1
+
+
+def test_improved_and_fastest_are_exclusive(capsys):
+    with pytest.raises(SystemExit) as exc:
+        main(["plan", MAP, *Q2, "--improved", "--fastest"])
+    assert exc.value.code == 2
+    assert "not allowed with" in capsys.readouterr().err

@@ -1,0 +1,214 @@
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from agvpaper import GridMap, InvalidQueryError, NoPathError, astar, line_of_sight, turn_instructions
+from agvpaper.planning.fastest import FastestResult, fastest_path, smooth_for_time
+from agvpaper.planning.motion import MotionModel, operation_time
+
+from ._grids import grid_queries
+
+STRAIGHT = [(1, 0), (0, 1), (-1, 0), (0, -1)]
+DIAGONAL = [(1, 1), (-1, 1), (-1, -1), (1, -1)]
+
+
+def brute_force_time(grid, s, t, model, connectivity=8, corner_cutting=False):
+    """Least operation time over every simple grid path from s to t (depth-first enumeration).
+
+    The time is accumulated run by run from the motion model's formulas, independently of
+    agvpaper.planning.fastest; each path's time is also that of operation_time (checked on the best).
+    """
+    moves = STRAIGHT + (DIAGONAL if connectivity == 8 else [])
+    b = grid.blocked
+    H, W = b.shape
+    best = [math.inf, None]
+    path, on_path = [s], {s}
+
+    def rec(c, h, run, before):
+        if c == t:
+            total = before + model.run_time(run * math.hypot(*h))
+            if total < best[0]:
+                best[0], best[1] = total, list(path)
+            return
+        for d in moves:
+            n = (c[0] + d[0], c[1] + d[1])
+            if not (0 <= n[0] < W and 0 <= n[1] < H) or b[n[1], n[0]] or n in on_path:
+                continue
+            if d[0] and d[1] and not corner_cutting and (b[c[1], n[0]] or b[n[1], c[0]]):
+                continue
+            on_path.add(n)
+            path.append(n)
+            if h is None:
+                rec(n, d, 1, 0.0)
+            elif d == h:
+                rec(n, d, run + 1, before)
+            else:
+                cos = (h[0] * d[0] + h[1] * d[1]) / (math.hypot(*h) * math.hypot(*d))
+                angle = math.degrees(math.acos(max(-1.0, min(1.0, cos))))
+                rec(n, d, 1, before + model.run_time(run * math.hypot(*h)) + model.rotation_time(angle))
+            path.pop()
+            on_path.discard(n)
+
+    if s == t:
+        return 0.0, [s]
+    rec(s, None, 0, 0.0)
+    return best[0], best[1]
+
+
+@st.composite
+def tiny_queries(draw):
+    w, h = draw(st.integers(1, 4)), draw(st.integers(1, 4))
+    if w * h > 12:
+        h = 3
+    rng = np.random.default_rng(draw(st.integers(0, 2**32 - 1)))
+    blocked = rng.random((h, w)) < draw(st.floats(0.0, 0.4))
+    free = [(x, y) for y in range(h) for x in range(w) if not blocked[y, x]]
+    if not free:
+        blocked[0, 0] = False
+        free = [(0, 0)]
+    return GridMap(blocked), draw(st.sampled_from(free)), draw(st.sampled_from(free))
+
+
+models = st.builds(MotionModel, st.floats(0.3, 3.0), st.floats(0.2, 3.0), st.floats(20.0, 400.0), st.floats(0.2, 3.0))
+
+
+def _check_exact(grid, s, t, model, **opts):
+    want, best_path = brute_force_time(grid, s, t, model, **opts)
+    if math.isinf(want):
+        with pytest.raises(NoPathError):
+            fastest_path(grid, s, t, model, **opts)
+        return
+    r = fastest_path(grid, s, t, model, **opts)
+    assert r.time_s == pytest.approx(want, rel=1e-12, abs=1e-12)
+    assert operation_time(best_path, model) == pytest.approx(want, rel=1e-12, abs=1e-12)
+
+
+@given(tiny_queries(), models, st.sampled_from([(8, False), (8, True), (4, False)]))
+def test_exact_against_brute_force(query, model, opts):
+    grid, s, t = query
+    _check_exact(grid, s, t, model, connectivity=opts[0], corner_cutting=opts[1])
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_exact_against_brute_force_4x4(seed):
+    rng = np.random.default_rng(seed)
+    blocked = rng.random((4, 4)) < 0.2
+    blocked[0, 0] = blocked[3, 3] = False
+    grid = GridMap(blocked)
+    model = MotionModel(turn_rate_dps=float(rng.uniform(30, 300)), accel_mps2=float(rng.uniform(0.3, 2)))
+    _check_exact(grid, (0, 0), (3, 3), model)
+
+
+def test_exact_on_empty_4x4():
+    _check_exact(GridMap.empty(4, 4), (0, 0), (3, 2), MotionModel())
+
+
+def _legal(grid, path, corner_cutting=False):
+    for (x0, y0), (x1, y1) in zip(path, path[1:]):
+        dx, dy = x1 - x0, y1 - y0
+        if max(abs(dx), abs(dy)) != 1 or grid.is_blocked((x1, y1)):
+            return False
+        if dx and dy and not corner_cutting and (grid.is_blocked((x1, y0)) or grid.is_blocked((x0, y1))):
+            return False
+    return True
+
+
+@given(grid_queries(max_size=12))
+def test_never_slower_than_astar_and_a_legal_simple_path(query):
+    grid, s, t = query
+    try:
+        a = astar(grid, s, t)
+    except NoPathError:
+        with pytest.raises(NoPathError):
+            fastest_path(grid, s, t)
+        return
+    r = fastest_path(grid, s, t)
+    assert r.time_s <= operation_time(a.path) + 1e-9
+    assert r.path[0] == s and r.path[-1] == t and _legal(grid, r.path)
+    assert len(set(r.path)) == len(r.path)
+    assert r.time_s == operation_time(r.path)
+    assert r.length >= a.length - 1e-9
+    assert r.smoothed_time_s <= r.time_s + 1e-12
+    assert r.key_points[0] == s and r.key_points[-1] == t
+    assert all(line_of_sight(grid, p, q) for p, q in zip(r.key_points, r.key_points[1:]))
+
+
+@settings(max_examples=40)
+@given(grid_queries(max_size=10), models)
+def test_smoothing_only_accepts_faster_shortcuts(query, model):
+    grid, s, t = query
+    try:
+        path = astar(grid, s, t).path
+    except NoPathError:
+        return
+    keys = smooth_for_time(grid, path, model)
+    assert operation_time(keys, model) <= operation_time(path, model) + 1e-12
+    assert keys[0] == path[0] and keys[-1] == path[-1]
+
+
+def test_exact_values_on_a_corridor():
+    g = GridMap.empty(7, 3)
+    r = fastest_path(g, (0, 0), (6, 2))
+    m = MotionModel()
+    assert isinstance(r, FastestResult)
+    assert r.time_s == pytest.approx(m.run_time(4) + m.rotation_time(45) + m.run_time(2 * math.sqrt(2)))
+    assert r.key_points == [(0, 0), (6, 2)] and r.key_point_centres == [(0.5, 0.5), (6.5, 2.5)]
+    assert r.smoothed_time_s == pytest.approx(m.run_time(math.hypot(6, 2)))
+    assert r.model == m and r.expanded > 0
+
+
+def _rotation(path):
+    return sum(t.angle_deg for t in turn_instructions(path))
+
+
+@settings(max_examples=60)
+@given(grid_queries(max_size=10))
+def test_limits_of_the_model(query):
+    # instant acceleration and turning: a shortest path; glacial turning: the least total rotation
+    grid, s, t = query
+    try:
+        a = astar(grid, s, t)
+    except NoPathError:
+        return
+    quick = fastest_path(grid, s, t, MotionModel(accel_mps2=1e6, turn_rate_dps=1e9))
+    assert quick.length == pytest.approx(a.length, abs=1e-9)
+    slow = fastest_path(grid, s, t, MotionModel(turn_rate_dps=0.01))
+    assert _rotation(slow.path) <= _rotation(a.path) + 1e-9
+    assert _rotation(slow.path) <= _rotation(quick.path) + 1e-9
+
+
+def test_initial_heading_is_paid_for():
+    g = GridMap.empty(3, 1)
+    m = MotionModel()
+    assert fastest_path(g, (0, 0), (2, 0), m).time_s == m.run_time(2)
+    r = fastest_path(g, (0, 0), (2, 0), m, initial_heading_deg=180)
+    assert r.time_s == pytest.approx(m.rotation_time(180) + m.run_time(2))
+    assert fastest_path(g, (1, 0), (1, 0)).path == [(1, 0)]
+
+
+def test_deterministic():
+    g = GridMap.empty(6, 6)
+    assert fastest_path(g, (0, 0), (5, 3)) == fastest_path(g, (0, 0), (5, 3))
+
+
+def test_errors():
+    g = GridMap([[0, 1, 0]])
+    with pytest.raises(NoPathError, match="not reachable"):
+        fastest_path(g, (0, 0), (2, 0))
+    with pytest.raises(InvalidQueryError, match="on an obstacle"):
+        fastest_path(g, (1, 0), (2, 0))
+    with pytest.raises(InvalidQueryError, match="connectivity"):
+        fastest_path(g, (0, 0), (0, 0), connectivity=6)
+    with pytest.raises(InvalidQueryError, match="corner_cutting"):
+        fastest_path(g, (0, 0), (0, 0), corner_cutting=1)
+    with pytest.raises(InvalidQueryError, match="MotionModel"):
+        fastest_path(g, (0, 0), (0, 0), 1.5)
+    with pytest.raises(InvalidQueryError, match="initial_heading_deg"):
+        fastest_path(g, (0, 0), (0, 0), initial_heading_deg="north")
+    with pytest.raises(InvalidQueryError, match="line of sight|line_of_sight"):
+        fastest_path(g, (0, 0), (0, 0), line_of_sight="magic")
+    with pytest.raises(InvalidQueryError, match="GridMap"):
+        fastest_path(np.zeros((2, 2)), (0, 0), (1, 1))
