@@ -1,22 +1,30 @@
 """Command line: ``python -m agvpaper reproduce`` and ``python -m agvpaper plan``.
 
-Errors on bad input print one line (``agvpaper: error: ...``) and exit with status 2.
+Errors on bad input print one line (``agvpaper: error: ...``) and exit with status 2; Ctrl-C
+prints one line and exits with status 130.
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 import sys
 import time
 from pathlib import Path
 
 from .errors import AgvPaperError
+from .mapio import read_map_file
+from .paper.locations import project_root
+from .paper.registry import all_artefacts, get_artefact
+from .planning.astar import astar
+from .planning.fastest import fastest_path
+from .planning.keypoints import select_key_points
+from .planning.metrics import path_metrics
+from .planning.motion import MotionModel, motion_commands, operation_time
+from .planning.rotation import turn_instructions
 
 
 def _cmd_reproduce(args) -> int:
-    from .paper.locations import project_root
-    from .paper.registry import all_artefacts, get_artefact
-
     if args.list:
         for art in all_artefacts():
             print(f"{art.name:40s} {art.kind:7s} {art.description}{'  [--rerun available]' if art.rerun else ''}")
@@ -36,13 +44,7 @@ def _cmd_reproduce(args) -> int:
 
 def _plan(args, grid, start, goal, opts):
     """Run the planner asked for; return (planner, grid path, key points (cells), text lines)."""
-    from .planning.astar import astar
-    from .planning.metrics import path_metrics
-    from .planning.rotation import turn_instructions
-
     if args.fastest:
-        from .planning.fastest import fastest_path
-
         r = fastest_path(grid, start, goal, _model(args), connectivity=args.connectivity,
                          corner_cutting=args.corner_cutting, line_of_sight=args.line_of_sight)
         lines = [f"fastest path: {path_metrics(r.path)}  time={r.time_s:.3f}s  states={r.expanded}",
@@ -55,30 +57,19 @@ def _plan(args, grid, start, goal, opts):
     if not args.improved:
         stops = [0] + [t.index for t in turn_instructions(res.path)] + [len(res.path) - 1]
         return "astar", res.path, [res.path[i] for i in sorted(set(stops))], lines
-    from .planning.keypoints import select_key_points
-
     keys = select_key_points(grid, res.path, line_of_sight=args.line_of_sight, mode=args.mode)
     lines.append(f"key points  : {path_metrics(keys)}  (line of sight {args.line_of_sight!r}, loop {args.mode!r})")
     return "improved", res.path, keys, lines
 
 
 def _model(args):
-    from .planning.motion import MotionModel
-
     return MotionModel(speed_mps=args.speed, accel_mps2=args.accel, turn_rate_dps=args.turn_rate,
                        cell_size_m=args.cell_size)
 
 
 def _cmd_plan(args) -> int:
-    import json
-
-    from .mapio import read_map, read_movingai_map
-    from .planning.metrics import path_metrics
-    from .planning.motion import motion_commands, operation_time
-    from .planning.rotation import turn_instructions
-
     path = Path(args.map)
-    grid = read_movingai_map(path) if path.suffix == ".map" else read_map(path)
+    grid = read_map_file(path)
     model = _model(args)
     opts = dict(connectivity=args.connectivity, corner_cutting=args.corner_cutting, heuristic=args.heuristic)
     start, goal = tuple(args.start), tuple(args.goal)
