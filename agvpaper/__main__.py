@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 import time
 from pathlib import Path
@@ -107,9 +108,16 @@ def _cmd_plan(args) -> int:
     return 0
 
 
+class _Parser(argparse.ArgumentParser):
+    """argparse with errors on one line (``agvpaper: error: ...``), like every other error."""
+
+    def error(self, message):
+        self.exit(2, f"agvpaper: error: {message} (see '{self.prog} --help')\n")
+
+
 def _parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(prog="python -m agvpaper", description=__doc__.splitlines()[0])
-    sub = p.add_subparsers(dest="command", required=True)
+    p = _Parser(prog="python -m agvpaper", description=__doc__.splitlines()[0])
+    sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
     r = sub.add_parser("reproduce", help="regenerate figures/ and data/results/ (one line per artefact)")
     r.add_argument("--only", action="append", metavar="NAME", help="regenerate only this artefact (repeatable)")
     r.add_argument("--list", action="store_true", help="list the artefacts and exit")
@@ -148,8 +156,13 @@ def main(argv: list[str] | None = None) -> int:
     except AgvPaperError as exc:
         print(f"agvpaper: error: {exc}", file=sys.stderr)
         return 2
+    except BrokenPipeError:  # the reader went away (e.g. `| head`): stop quietly
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        return 1
     except OSError as exc:
-        print(f"agvpaper: error: {exc.filename or ''}: {exc.strerror or exc}", file=sys.stderr)
+        where = f"{exc.filename}: " if exc.filename else ""
+        print(f"agvpaper: error: {where}{exc.strerror or exc}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         print("agvpaper: interrupted", file=sys.stderr)

@@ -30,6 +30,32 @@ def test_errors_are_one_line_and_exit_2(capsys, argv, fragment):
     assert err.count("\n") == 1 and err.startswith("agvpaper: error:")
 
 
+@pytest.mark.parametrize("argv, fragment", [
+    (["plan", "m.txt", "--start", "4.5", "4", "--goal", "1", "1"], "argument --start: invalid int value: '4.5'"),
+    (["plan", "m.txt", "--start", "4", "4", "--goal", "1", "1", "--connectivity", "6"], "argument --connectivity"),
+    (["plan", "m.txt", "--start", "4", "4", "--goal", "1", "1", "--accel", "abc"], "argument --accel"),
+    (["bogus"], "invalid choice: 'bogus'"),
+])
+def test_option_errors_are_one_line_and_exit_2(capsys, argv, fragment):
+    with pytest.raises(SystemExit) as exc:
+        main(argv)
+    assert exc.value.code == 2
+    err = capsys.readouterr().err
+    assert fragment in err and err.count("\n") == 1 and err.startswith("agvpaper: error:")
+
+
+def test_closed_output_pipe_stops_quietly(tmp_path):
+    wide = tmp_path / "wide.txt"  # its path prints about 75 kB: more than a pipe holds
+    wide.write_text("# first-row: top\n" + ("." * 8192 + "\n") * 2)
+    p = subprocess.Popen([sys.executable, "-m", "agvpaper", "plan", str(wide), "--start", "0", "0", "--goal", "8191", "0"],
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    p.stdout.readline()
+    p.stdout.close()  # the reader goes away, as `| head -1` does
+    err = p.stderr.read().decode()
+    assert p.wait(timeout=60) in (0, 1)
+    assert "error" not in err and "Traceback" not in err
+
+
 def test_module_entry_point_runs_without_traceback(tmp_path):
     bad = tmp_path / "bad.txt"
     bad.write_text("# first-row: top\n0 1\n1\n")
