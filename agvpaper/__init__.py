@@ -19,7 +19,7 @@ from .planning.keypoints import ImprovedResult, improved_astar, key_point_trace,
 from .planning.metrics import PathMetrics, path_metrics
 from .planning.motion import Command, MotionModel, motion_commands, operation_time, time_breakdown
 from .planning.obstacles import obstacle_rectangles, path_clearance, standardize_obstacles
-from .planning.rotation import Turn, turn_instructions
+from .planning.rotation import Turn, stop_points, turn_instructions
 from .planning.taut import TautResult, taut_path
 from .planning.theta_star import ThetaResult, theta_star
 
@@ -71,6 +71,7 @@ __all__ = [
     "path_clearance",
     "standardize_obstacles",
     "Turn",
+    "stop_points",
     "turn_instructions",
     "TautResult",
     "taut_path",

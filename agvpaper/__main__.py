@@ -22,7 +22,7 @@ from .planning.fastest import fastest_path
 from .planning.keypoints import select_key_points
 from .planning.metrics import path_metrics
 from .planning.motion import MotionModel, motion_commands, operation_time
-from .planning.rotation import turn_instructions
+from .planning.rotation import stop_points, turn_instructions
 
 
 def _cmd_reproduce(args) -> int:
@@ -56,8 +56,7 @@ def _plan(args, grid, start, goal, opts):
     lines = [f"A* path     : {path_metrics(res.path)}  expanded={res.expanded}",
              "cells       : " + " ".join(f"({x},{y})" for x, y in res.path)]
     if not args.improved:
-        stops = [0] + [t.index for t in turn_instructions(res.path)] + [len(res.path) - 1]
-        return "astar", res.path, [res.path[i] for i in sorted(set(stops))], lines
+        return "astar", res.path, stop_points(res.path), lines
     keys = select_key_points(grid, res.path, line_of_sight=args.line_of_sight, mode=args.mode)
     lines.append(f"key points  : {path_metrics(keys)}  (line of sight {args.line_of_sight!r}, loop {args.mode!r})")
     return "improved", res.path, keys, lines

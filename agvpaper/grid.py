@@ -45,9 +45,10 @@ __all__ = ["GridMap", "Cell", "cell_centre", "cell_of_point", "as_cell", "check_
 
 Cell = tuple[int, int]
 
-#: The largest map accepted, in cells (8192 x 8192). A search keeps about 30 bytes per cell, so
-#: this bounds one query's memory at about 2 GiB; map readers refuse larger headers before
-#: allocating anything.
+#: The largest map accepted, in cells (8192 x 8192); map readers refuse larger headers before
+#: allocating anything. An A* search keeps about 20 bytes per cell per thread (about 1.3 GiB at
+#: the limit, reused by every query on the map); :func:`agvpaper.fastest_path` searches cell x
+#: heading states and needs about 140 bytes per cell.
 MAX_CELLS = 8192 * 8192
 
 
@@ -342,6 +343,16 @@ class GridMap:
         return "\n".join("".join(obstacle if b else free for b in row) for row in rows)
 
     # --- dunder -------------------------------------------------------------------------------
+    def __getstate__(self):
+        return (self._blocked, self._y_up, self._name)  # not the hash: it differs between processes
+
+    def __setstate__(self, state):
+        blocked, self._y_up, self._name = state
+        blocked = np.array(blocked, dtype=bool, copy=True, order="C")
+        blocked.setflags(write=False)
+        self._blocked = blocked
+        self._hash = None
+
     def __eq__(self, other) -> bool:
         if not isinstance(other, GridMap):
             return NotImplemented

@@ -285,8 +285,8 @@ def test_benchmark_cache_agrees_with_a_fresh_run():
     rows = ab.load_rows()
     assert set(rows.planner) == set(ab.PLANNERS)
     assert (rows.excess_pct >= -1e-7).all()                  # nothing beats the optimum
-    a = rows[rows.planner == "astar"]
-    assert (a.length - a.grid_optimal).abs().max() < 1e-5    # A* agrees with the scenario files
+    a = rows[(rows.planner == "astar") & (rows.family != "paper")]   # paper maps have no scenario file
+    assert len(a) >= 800 and (a.length - a.grid_optimal).abs().max() < 1e-5    # A* agrees with the .scen files
     bm = next(m for m in ab.benchmark_maps(ab.ROWS_PER_MAP) if m.name == "den312d")
     fresh = ab.run_map(ab.BenchmarkMap(bm.name, bm.family, bm.grid, bm.queries[::25]))
     cached = rows[rows["map"] == "den312d"].set_index(["row", "planner"])

@@ -77,3 +77,14 @@ def test_equality_and_hash():
     assert a == GridMap([[False, True]]) and hash(a) == hash(GridMap([[0, 1]]))
     assert a != GridMap([[0, 1]], y_up=False)
     assert a.flipped_y() == a and GridMap([[1], [0]]).flipped_y() == GridMap([[0], [1]])
+
+
+def test_pickle_round_trip_keeps_the_map_read_only_and_drops_the_cached_hash():
+    import pickle
+
+    g = GridMap.from_rectangles(4, 4, [(1, 1, 2, 2)], name="m")
+    hash(g)
+    h = pickle.loads(pickle.dumps(g))
+    assert h == g and h.name == "m" and h.y_up == g.y_up
+    assert not h.blocked.flags.writeable
+    assert h._hash is None and hash(h) == hash(g)

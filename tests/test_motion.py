@@ -1,3 +1,4 @@
+import dataclasses
 import math
 
 import pytest
@@ -30,7 +31,7 @@ def test_defaults_are_rawsim_o():
     m = MotionModel()
     assert (m.speed_mps, m.accel_mps2, m.cell_size_m) == (1.5, 1.0, 1.0)
     assert m.rotation_time(360) == 2.5          # 2.5 s per full turn
-    with pytest.raises(Exception):
+    with pytest.raises(dataclasses.FrozenInstanceError):
         m.speed_mps = 2.0                       # frozen
 
 

@@ -9,7 +9,7 @@ import pandas as pd
 import pytest
 from hypothesis import given, strategies as st
 
-from agvpaper import GridMap, read_map
+from agvpaper import GridMap, InvalidQueryError, read_map
 from agvpaper.planning.metrics import PathMetrics
 from agvpaper.planning.obstacles import standardize_obstacles
 from agvpaper.paper.locations import results_dir
@@ -226,7 +226,7 @@ def test_turn_range_by_hand():
 
 
 def test_turn_range_rejects_unknown_options():
-    with pytest.raises(Exception, match="unknown A\\* option"):
+    with pytest.raises(InvalidQueryError, match="unknown A\\* option"):
         turn_range_of_shortest_paths(GridMap.empty(2, 2), (0, 0), (1, 1), connectivty=4)
 
 

@@ -101,3 +101,19 @@ def test_improved_safe_paths_are_corner_paths():
     assert corner_path_valid(g, imp.key_point_centres)
     assert any_angle_optimum(g, (0, 0), (11, 9)).length <= imp.metrics.length
     assert math.isclose(taut_path(g, (0, 0), (11, 9)).length, any_angle_optimum(g, (0, 0), (11, 9)).length)
+
+
+def test_taut_path_is_translation_invariant_on_a_wide_map():
+    """Far from the origin (doubled x near 2**14) the corner hull must sort exactly."""
+    import numpy as np
+
+    from agvpaper import GridMap, taut_path
+
+    small = np.zeros((8, 4), bool)
+    small[2:5, 0:3] = True
+    near = taut_path(GridMap(small), (0, 5), (0, 1)).points
+    wide = np.zeros((8, 8184), bool)
+    wide[:, :8180] = True
+    wide[:, 8180:] = small
+    far = taut_path(GridMap(wide), (8180, 5), (8180, 1)).points
+    assert far == [(x + 8180, y) for x, y in near]

@@ -26,7 +26,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..errors import NoPathError
+from ..errors import MapFormatError, NoPathError
 from ..grid import GridMap
 from ..mapio import read_map, read_movingai_map, read_movingai_scenarios
 from ..planning.anyangle import any_angle_optimum, corner_path_valid, visibility_graph
@@ -37,7 +37,7 @@ from ..planning.metrics import path_metrics
 from ..planning.rotation import turn_instructions
 from ..planning.taut import taut_path
 from ..planning.theta_star import theta_star
-from .locations import maps_dir, movingai_dir, results_dir
+from .locations import maps_dir, movingai_dir, results_dir, scenario_file
 from .registry import save_table
 from .reported import queries as paper_queries
 
@@ -145,9 +145,9 @@ def _paper_map(fname: str, n: int) -> BenchmarkMap:
 
 
 def _movingai_map(path: Path, n: int) -> BenchmarkMap:
-    scen = path.with_name(path.name + ".scen")
-    if not scen.exists():
-        scen = path.with_name(path.stem + "-random-1.scen")
+    scen = scenario_file(path)
+    if scen is None:
+        raise MapFormatError(f"{path}: no scenario file beside it (.map.scen or -random-1.scen)")
     grid = read_movingai_map(path)
     sc = read_movingai_scenarios(scen)
     pick = sample_rows([r.bucket for r in sc], n)

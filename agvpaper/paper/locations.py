@@ -10,7 +10,7 @@ from __future__ import annotations
 import os
 from pathlib import Path
 
-__all__ = ["project_root", "data_dir", "maps_dir", "results_dir", "figures_dir", "paper_dir", "movingai_dir"]
+__all__ = ["project_root", "data_dir", "maps_dir", "results_dir", "figures_dir", "paper_dir", "movingai_dir", "scenario_file"]
 
 
 def project_root() -> Path:
@@ -42,3 +42,13 @@ def paper_dir() -> Path:
 
 def figures_dir() -> Path:
     return project_root() / "figures"
+
+
+def scenario_file(map_path) -> Path | None:
+    """The Moving AI scenario file of a ``.map`` file: ``<name>.map.scen`` or, for the 32x32
+    maps, ``<stem>-random-1.scen`` beside it; None if there is neither."""
+    path = Path(map_path)
+    for cand in (path.with_name(path.name + ".scen"), path.with_name(path.stem + "-random-1.scen")):
+        if cand.exists():
+            return cand
+    return None

@@ -44,10 +44,10 @@ from ..planning.fastest import fastest_path
 from ..planning.keypoints import improved_astar
 from ..planning.metrics import path_metrics
 from ..planning.motion import MotionModel, time_breakdown
-from ..planning.rotation import turn_instructions
+from ..planning.rotation import stop_points
 from ..planning.taut import taut_path
 from ..planning.theta_star import theta_star
-from .locations import maps_dir, movingai_dir, results_dir
+from .locations import maps_dir, movingai_dir, results_dir, scenario_file
 from .registry import save_table
 from .reported import queries as paper_queries
 from .variants import VARIANTS
@@ -90,13 +90,6 @@ class StudyMap:
     queries: tuple
 
 
-def _scenario_file(path):
-    for cand in (path.with_name(path.name + ".scen"), path.with_name(path.stem + "-random-1.scen")):
-        if cand.exists():
-            return cand
-    return None
-
-
 def study_maps(groups=("paper", "warehouse", "benchmark")) -> list[StudyMap]:
     """The maps of the study and their queries (see the module docstring), in a fixed order."""
     out = []
@@ -107,7 +100,7 @@ def study_maps(groups=("paper", "warehouse", "benchmark")) -> list[StudyMap]:
             out.append(StudyMap(stem, "paper", grid, tuple((q, *qs[q]) for q in labels)))
     for path in sorted(movingai_dir().glob("*.map")):
         group = "warehouse" if path.stem.startswith("warehouse") else "benchmark"
-        scen = _scenario_file(path)
+        scen = scenario_file(path)
         if group not in groups or scen is None:
             continue
         scenarios = read_movingai_scenarios(scen)
@@ -197,14 +190,8 @@ def query_paths(grid: GridMap, start, goal, query: str = "", *, settings=("commo
             rows.append({"setting": setting, "planner": planner, "seed": seed, "length": m.length, "turns": m.turns,
                          "time_s": b["time_s"], "cruise_s": b["cruise_s"], "accel_s": b["accel_s"],
                          "rotate_s": b["rotate_s"], "rotation_deg": b["rotation_deg"],
-                         "points": points_text(_stop_points(pts))})
+                         "points": points_text(stop_points(pts))})
     return rows
-
-
-def _stop_points(points):
-    """Start, inflection points and end: the same length, turns and operation time."""
-    idx = [0] + [t.index for t in turn_instructions(points)] + [len(points) - 1]
-    return [points[i] for i in sorted(set(idx))]
 
 
 def _plan_query(grid, start, goal, *, query="", settings=("common",), model=MODEL):

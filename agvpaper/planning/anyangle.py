@@ -17,8 +17,10 @@ Two path models are used in :mod:`agvpaper`:
     with a margin, or inflation by its radius), as robot planners do.
 
 Every centre path whose segments pass the ``"safe"`` test is a corner path, so the shortest
-corner path, :func:`any_angle_optimum`, is a lower bound for every planner of the package: the
-physical limit of path length on the map.
+corner path, :func:`any_angle_optimum`, is a lower bound on the length of every path the
+package plans without corner cutting and with the safe test: the least length of any path that
+does not enter an obstacle. It touches obstacle corners (zero clearance); an AGV that needs
+clearance plans on inflated obstacles, and the bound holds there too.
 
 How the optimum is computed
 ---------------------------
@@ -356,6 +358,7 @@ def corner_path_valid(grid: GridMap, points) -> bool:
     >>> corner_path_valid(GridMap.empty(3, 3), [(0.5, 0.5), (3, 3)])
     True
     """
+    _check_grid(grid)
     pts = list(points)
     return all(corner_segment_clear(grid, a, b) for a, b in zip(pts[:-1], pts[1:]))
 

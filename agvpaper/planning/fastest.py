@@ -39,11 +39,12 @@ import numpy as np
 from ..errors import InvalidQueryError, NoPathError
 from ..grid import Cell, GridMap
 from ._jit import jit
-from .astar import DIRECTIONS
+from .astar import DIRECTIONS, check_astar_options
 from .geometry import check_line_of_sight_mode, line_of_sight
+from .keypoints import _check_path
 from .metrics import path_metrics
 from .motion import MotionModel, _check_model, operation_time
-from .rotation import turn_instructions
+from .rotation import stop_points
 
 __all__ = ["fastest_path", "FastestResult", "smooth_for_time"]
 
@@ -163,14 +164,6 @@ class FastestResult:
         return [(x + 0.5, y + 0.5) for x, y in self.key_points]
 
 
-def _stops(points: list[Cell]) -> list[Cell]:
-    """Start, inflection points and end (collinear vertices dropped)."""
-    if len(points) <= 2:
-        return list(points)
-    idx = [0] + [t.index for t in turn_instructions(points)] + [len(points) - 1]
-    return [points[i] for i in idx]
-
-
 def _remove_loops(path: list[Cell]) -> list[Cell]:
     """Cut out every loop (a cell visited twice); never slower, see the module docstring."""
     out: list[Cell] = []
@@ -217,7 +210,7 @@ def smooth_for_time(grid: GridMap, path, model: MotionModel | None = None, *, li
     """
     model = _check_model(model)
     check_line_of_sight_mode(line_of_sight_mode)
-    pts = _stops([tuple(int(v) for v in c) for c in path])
+    pts = stop_points(_check_path(grid, path))
     cur = operation_time(pts, model, initial_heading_deg=initial_heading_deg)
     i = 0
     while i + 2 < len(pts):
@@ -229,7 +222,7 @@ def smooth_for_time(grid: GridMap, path, model: MotionModel | None = None, *, li
                 i = max(i - 1, 0)
                 continue
         i += 1
-    return _stops(pts)
+    return stop_points(pts)
 
 
 def _rotation_table(ddx, ddy, initial_heading_deg, model: MotionModel) -> np.ndarray:
@@ -254,13 +247,10 @@ def _run_cells(c0: Cell, c1: Cell, dx: int, dy: int) -> list[Cell]:
 def _check_search_options(grid, connectivity, corner_cutting, initial_heading_deg):
     if not isinstance(grid, GridMap):
         raise InvalidQueryError(f"grid must be a GridMap, got {type(grid).__name__}")
-    if isinstance(connectivity, bool) or connectivity not in (4, 8):
-        raise InvalidQueryError(f"connectivity must be 4 or 8, got {connectivity!r}")
-    if not isinstance(corner_cutting, (bool, np.bool_)):
-        raise InvalidQueryError(f"corner_cutting must be a bool, got {corner_cutting!r}")
+    check_astar_options(connectivity=connectivity, corner_cutting=corner_cutting)
     if initial_heading_deg is not None:
         h = initial_heading_deg
-        if isinstance(h, (bool, np.bool_)) or not isinstance(h, (int, float, np.number)) or not math.isfinite(float(h)):
+        if isinstance(h, (bool, np.bool_)) or not isinstance(h, (int, float, np.integer, np.floating)) or not math.isfinite(float(h)):
             raise InvalidQueryError(f"initial_heading_deg must be a finite number or None, got {initial_heading_deg!r}")
 
 

@@ -57,6 +57,16 @@ __all__ = ["MotionModel", "Command", "operation_time", "motion_commands", "time_
 COMMAND_KINDS = ("rotate", "move")
 
 
+def _finite(value, name: str, *, lo: float = -math.inf) -> float:
+    """``value`` as a finite float ``>= lo``; InvalidQueryError naming ``name`` otherwise."""
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, float, np.integer, np.floating)):
+        raise InvalidQueryError(f"{name} must be a number, got {value!r}")
+    v = float(value)
+    if not (math.isfinite(v) and v >= lo):
+        raise InvalidQueryError(f"{name} must be a finite number{'' if lo == -math.inf else f' >= {lo:g}'}, got {value!r}")
+    return v
+
+
 def _positive(value, name: str) -> float:
     if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, float, np.integer, np.floating)):
         raise InvalidQueryError(f"{name} must be a positive number, got {value!r}")
@@ -111,8 +121,14 @@ class MotionModel:
             object.__setattr__(self, name, _positive(getattr(self, name), name))
 
     def run_time(self, length: float) -> float:
-        """Seconds to drive ``length`` grid units straight, from rest to rest (trapezoid)."""
-        L = float(length) * self.cell_size_m
+        """Seconds to drive ``length`` grid units straight, from rest to rest (trapezoid).
+
+        Raises
+        ------
+        InvalidQueryError
+            If ``length`` is not a finite number >= 0.
+        """
+        L = _finite(length, "length", lo=0.0) * self.cell_size_m
         v, a = self.speed_mps, self.accel_mps2
         if L <= 0:
             return 0.0
@@ -123,11 +139,11 @@ class MotionModel:
     def accel_time(self, length: float) -> float:
         """The part of :meth:`run_time` spent above the cruise time ``L / v`` (speeding up and
         braking): ``v / a`` on a trapezoid, ``2 sqrt(L/a) - L/v`` on a triangle."""
-        return self.run_time(length) - float(length) * self.cell_size_m / self.speed_mps
+        return self.run_time(length) - _finite(length, "length", lo=0.0) * self.cell_size_m / self.speed_mps
 
     def rotation_time(self, angle_deg: float) -> float:
         """Seconds to rotate on the spot by ``|angle_deg|`` degrees."""
-        return abs(float(angle_deg)) / self.turn_rate_dps
+        return abs(_finite(angle_deg, "angle_deg")) / self.turn_rate_dps
 
     def as_dict(self) -> dict:
         """The four fields as a plain dict (for JSON output and tables)."""

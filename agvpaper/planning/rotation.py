@@ -61,6 +61,7 @@ from ..errors import InvalidQueryError
 __all__ = [
     "Turn",
     "turn_instructions",
+    "stop_points",
     "TABLE1",
     "ALPHA_CONVENTIONS",
     "alpha_deg",
@@ -517,3 +518,17 @@ def table1_disagreements(alpha_convention: str = "atan2", *, y_up: bool = True, 
             "u_turns": int(len(uturns)),
         })
     return pd.DataFrame(rows)
+
+
+def stop_points(points: Sequence[Sequence[float]]) -> list:
+    """The points where an AGV stops on a path: the start, every inflection point (as
+    :func:`turn_instructions` finds them) and the end; collinear vertices are dropped, so length,
+    turns and operation time are unchanged.
+
+    >>> stop_points([(0, 0), (1, 0), (2, 0), (2, 1), (2, 2)])
+    [(0, 0), (2, 0), (2, 2)]
+    """
+    pts = list(points)
+    if len(pts) <= 2:
+        return pts
+    return [pts[0]] + [pts[t.index] for t in turn_instructions(pts)] + [pts[-1]]

@@ -120,9 +120,10 @@ def _hull_chain(ax, ay, bx, by, cx, cy, CX, CY, QX, QY):
             ys.append(py)
     m = len(xs)
     # convex hull (Andrew's monotone chain, counterclockwise, collinear points dropped)
-    keys = np.empty(m, np.float64)
+    # exact integer keys: doubled coordinates are below 2**20 on any map within MAX_CELLS
+    keys = np.empty(m, np.int64)
     for k in range(m):
-        keys[k] = float(xs[k]) * 4.0 * (1 << 40) + float(ys[k])
+        keys[k] = np.int64(xs[k]) * (1 << 21) + np.int64(ys[k])
     order = np.argsort(keys, kind="mergesort")
     hx = [xs[order[0]]]
     hy = [ys[order[0]]]
@@ -149,6 +150,10 @@ def _hull_chain(ax, ay, bx, by, cx, cy, CX, CY, QX, QY):
             ic = k
     ox = [ax][:0]
     oy = [ay][:0]
+    if ia < 0 or ic < 0:  # cannot happen with exact keys; keep b rather than loop
+        ox.append(bx)
+        oy.append(by)
+        return ox, oy
     if s > 0:  # b left of a -> c: the chain is the counterclockwise walk c -> a, reversed
         k = (ic + 1) % n
         while k != ia:
@@ -258,7 +263,8 @@ def pull_taut(grid: GridMap, points) -> tuple[list[tuple[float, float]], int]:
     b = grid.blocked
     for k in range(len(pts) - 1):
         if not _seg_clear(b, pts[k][0], pts[k][1], pts[k + 1][0], pts[k + 1][1]):
-            raise InvalidQueryError(f"segment {k} of the path, {points[k]} -> {points[k + 1]}, is not a corner-path segment")
+            a, c = (pts[k][0] / 2, pts[k][1] / 2), (pts[k + 1][0] / 2, pts[k + 1][1] / 2)
+            raise InvalidQueryError(f"segment {k} of the path, {a} -> {c}, is not a corner-path segment")
     if len(pts) <= 2:
         return [(p[0] / 2, p[1] / 2) for p in pts], 0
     X = np.array([p[0] for p in pts], np.int64)

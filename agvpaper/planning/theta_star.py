@@ -216,8 +216,9 @@ def theta_star(grid: GridMap, start, goal, *, lazy: bool = False, line_of_sight:
     -----
     Ties among open nodes of equal F are broken first in, first out; children are generated
     in the order of :data:`agvpaper.planning.astar.DIRECTIONS`. Neither variant is optimal
-    among centre paths; both are usually within a few per mille of the any-angle optimum
-    (:func:`agvpaper.planning.anyangle.any_angle_optimum`).
+    among centre paths: on the benchmark maps of notebook 08 Theta* is on average 4.9 % longer than
+    the any-angle optimum (:func:`agvpaper.planning.anyangle.any_angle_optimum`), 0.9 % on maps of
+    128² cells and more, because its vertices sit at cell centres.
 
     Examples
     --------
