@@ -137,6 +137,10 @@ def read_map(path, *, name: str | None = None) -> GridMap:
             continue
         if line.lstrip().startswith(("# ", "#\t")):
             continue  # a comment; a lone "#" is a one-cell row
+        if not rows and s.split()[0].lower() in ("type", "version"):
+            raise MapFormatError(f"{path}:{lineno}: this is a Moving AI {'map' if s.split()[0].lower() == 'type' else 'scenario'} "
+                                 "file, not a project map: read it with read_movingai_map / read_movingai_scenarios "
+                                 "(read_map_file chooses by suffix)")
         row_style, row = _parse_row(s, path, lineno)
         if style is None:
             style = row_style

@@ -118,3 +118,10 @@ def test_plan_many_bad_grid_and_unknown_option():
         plan_many(np.zeros((3, 3)), [((0, 0), (1, 1))])
     with pytest.raises(TypeError):
         plan_many(GridMap.empty(3, 3), [((0, 0), (1, 1))], heuristics="zero")
+
+
+@pytest.mark.parametrize("workers", [1, 2])
+def test_a_bad_query_is_named_by_its_index(workers):
+    g = GridMap.from_rectangles(4, 4, [(1, 1, 1, 1)])
+    with pytest.raises(InvalidQueryError, match=r"^queries\[2\]: start \(1, 1\) is on an obstacle"):
+        plan_many(g, [((0, 0), (3, 3)), ((0, 0), (2, 2)), ((1, 1), (3, 3))], workers=workers)

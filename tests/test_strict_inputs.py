@@ -148,3 +148,10 @@ def test_aco_corner_cutting_must_be_bool(value):
 
     with pytest.raises(InvalidQueryError, match="corner_cutting must be True or False"):
         aco(GridMap.empty(4, 4), (0, 0), (3, 3), ants=2, iterations=1, corner_cutting=value, seed=0)
+
+
+@pytest.mark.parametrize("first, what", [("type octile", "map"), ("version 1", "scenario")])
+def test_read_map_points_moving_ai_files_to_their_reader(tmp_path, first, what):
+    p = _w(tmp_path, "x.txt", f"{first}\nheight 1\n")
+    with pytest.raises(MapFormatError, match=f"x\\.txt:1: this is a Moving AI {what} file"):
+        read_map(p)

@@ -65,6 +65,13 @@ def _check_default_options(improved: bool, options: dict) -> None:
     check_astar_options(**opts)  # an unknown keyword is Python's TypeError, as for astar
 
 
+def _at(exc: AgvPaperError, index: int) -> AgvPaperError:
+    """The same error, its message prefixed with the query it came from."""
+    out = type(exc)(f"queries[{index}]: {exc}")
+    out.__cause__ = exc
+    return out
+
+
 def _run_block(planner, grid, block, options, errors, cancel=None):
     """Plan ``block`` (a list of (start, goal)) in order; the task each worker runs."""
     if cancel is not None:
@@ -167,7 +174,7 @@ def plan_many(grid: GridMap, queries, *, improved: bool = False, workers: int | 
     if executor is None and n_workers == 1:
         out, exc = _run_block(planner, grid, qs, options, errors)
         if exc is not None:
-            raise exc
+            raise _at(exc, len(out))
         return out
     return _run_parallel(planner, grid, qs, options, errors, executor, n_workers)
 
@@ -188,7 +195,7 @@ def _run_parallel(planner, grid, qs, options, errors, executor, n_workers) -> li
             out, exc = f.result()
             results.extend(out)
             if exc is not None:
-                raise exc
+                raise _at(exc, len(results))
     except BaseException:
         if cancel is not None:
             cancel.set()
