@@ -132,7 +132,8 @@ def _parser() -> argparse.ArgumentParser:
     which = q.add_mutually_exclusive_group()
     which.add_argument("--improved", action="store_true", help="also run key-point selection (improved A*) and print the turns")
     which.add_argument("--fastest", action="store_true",
-                       help="plan the grid path of least operation time instead, then its time-aware key points")
+                       help="plan the grid path of least operation time (exact among grid paths) instead, then its "
+                            "time-aware key points (greedy: not always faster than --improved)")
     q.add_argument("--line-of-sight", default="safe", choices=("safe", "paper"),
                    help="obstacle test of key-point selection: 'safe' (default) or the paper's diagonal test")
     q.add_argument("--mode", default="complete", choices=("complete", "paper"),

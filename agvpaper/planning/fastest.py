@@ -25,7 +25,10 @@ order, so the result is deterministic.
 
 The key-point pass then walks the path's stop points like the paper's Fig. 7 loop, deleting
 ``P(i+1)`` when ``P(i) -> P(i+2)`` has line of sight *and* the deletion lowers the operation
-time (a shortcut that saves length but adds rotation is refused).
+time (a shortcut that saves length but adds rotation is refused). Its result is never slower
+than the fastest grid path, but it is a greedy pass, not an optimum over key-point paths: the
+improved A*'s key points (smoothed from a shortest path) can be faster, and on most benchmark
+maps of notebook 09 they are.
 """
 
 from __future__ import annotations
