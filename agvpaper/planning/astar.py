@@ -100,7 +100,7 @@ class PlanResult:
         Needs ``trace=True``.
         """
         if self.events is None:
-            raise ValueError("this result has no trace; call astar(..., trace=True)")
+            raise InvalidQueryError("this result has no trace; call astar(..., trace=True)")
         open_: dict[Cell, tuple[float, float, int]] = {}
         closed: list[Cell] = []
         n_close = 0
