@@ -39,8 +39,13 @@ CHILD = textwrap.dedent(
 )
 
 
+def _default_sigint():
+    signal.signal(signal.SIGINT, signal.SIG_DFL)  # a child of a shell's background job may inherit "ignore"
+
+
 def _interrupt(cmd, *, wait_s: float = 0.8, **kw):
-    p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, **kw)
+    p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                         preexec_fn=_default_sigint, **kw)
     try:
         first = p.stdout.readline().strip()
         time.sleep(wait_s)
@@ -110,4 +115,39 @@ def test_sigint_during_plan_many_stops_the_workers(tmp_path):
     first, rc, out, err = _interrupt([sys.executable, str(script)], env={**os.environ})
     assert first == "go"
     assert out.strip() == "interrupted", (out, err)
+    assert rc == -signal.SIGINT
+
+
+OTHER_CHILD = textwrap.dedent(
+    """
+    import sys
+    from agvpaper import GridMap, any_angle_optimum, fastest_path
+    from agvpaper.paper.sweep import random_square_map
+    planner = {"fastest": fastest_path, "optimum": any_angle_optimum}[sys.argv[1]]
+    if sys.argv[2] == "warm":
+        planner(GridMap.empty(8, 8), (0, 0), (7, 7))
+    q = random_square_map(int(sys.argv[3]), 0.2, seed=1)
+    print("go", flush=True)
+    try:
+        for _ in range(100):  # far longer than the test waits
+            planner(q.grid, q.start, q.goal)
+    except KeyboardInterrupt:
+        print("interrupted", flush=True)
+        raise
+    print("finished", flush=True)
+    """
+)
+
+
+@pytest.mark.parametrize("planner, size", [("fastest", 600), ("optimum", 300)])
+@pytest.mark.parametrize("mode", ["first", "warm"])
+def test_sigint_stops_the_other_long_kernels(planner, size, mode, tmp_path):
+    """The fastest path and the visibility graph build lists and heaps in compiled code: run in a
+    worker thread (``planning._interrupt``), they no longer crash or raise SystemError."""
+    script = tmp_path / "child.py"
+    script.write_text(OTHER_CHILD)
+    first, rc, out, err = _interrupt([sys.executable, str(script), planner, mode, str(size)], wait_s=1.5)
+    assert first == "go"
+    assert out.strip() == "interrupted", (out, err)
+    assert "SystemError" not in err and err.strip().splitlines()[-1] == "KeyboardInterrupt", err
     assert rc == -signal.SIGINT

@@ -61,6 +61,7 @@ import numpy as np
 
 from ..errors import InvalidQueryError, NoPathError
 from ..grid import GridMap
+from ._interrupt import interruptible
 from ._jit import jit
 
 __all__ = ["AnyAngleResult", "VisibilityGraph", "any_angle_optimum", "corner_segment_clear", "convex_corners",
@@ -409,7 +410,7 @@ def visibility_graph(grid: GridMap) -> VisibilityGraph:
     corners, quad = convex_corners(grid)
     cx, cy = np.ascontiguousarray(corners[:, 0]), np.ascontiguousarray(corners[:, 1])
     qx, qy = np.ascontiguousarray(quad[:, 0]), np.ascontiguousarray(quad[:, 1])
-    eu, ev = _build_edges(grid.blocked, cx, cy, qx, qy)
+    eu, ev = interruptible(_build_edges, grid.blocked, cx, cy, qx, qy)
     src = np.concatenate([eu, ev])
     dst = np.concatenate([ev, eu])
     order = np.lexsort((dst, src))
@@ -482,7 +483,7 @@ def any_angle_optimum(grid: GridMap, start, goal) -> AnyAngleResult:
     vis_g = _seen_from(b, cx, cy, qx, qy, T[0], T[1]) if not direct else np.zeros(len(cx), np.bool_)
     px = np.concatenate([cx, [s[0] + 0.5, t[0] + 0.5]]).astype(float)
     py = np.concatenate([cy, [s[1] + 0.5, t[1] + 0.5]]).astype(float)
-    length, parent, expanded = _search(px, py, vg.indptr, vg.indices, vg.weights, vis_s, vis_g, direct)
+    length, parent, expanded = interruptible(_search, px, py, vg.indptr, vg.indices, vg.weights, vis_s, vis_g, direct)
     if not math.isfinite(length):
         raise NoPathError(f"no corner path from start {s} to goal {t}: the goal is not reachable")
     n = len(cx)

@@ -41,6 +41,7 @@ import numpy as np
 
 from ..errors import InvalidQueryError, NoPathError
 from ..grid import Cell, GridMap
+from ._interrupt import interruptible
 from ._jit import jit
 from .astar import DIRECTIONS, check_astar_options
 from .geometry import check_line_of_sight_mode, line_of_sight
@@ -325,8 +326,9 @@ def fastest_path(grid: GridMap, start, goal, model: MotionModel | None = None, *
     t_str = np.array([model.run_time(k) for k in range(kmax)])
     t_diag = np.array([model.run_time(k * SQRT2) for k in range(kmax)])
     rot = _rotation_table(ddx.tolist(), ddy.tolist(), initial_heading_deg, model)
-    goal_state, _, parent, expanded = _search(grid.blocked, s[0], s[1], t[0], t[1], ddx, ddy, bool(corner_cutting),
-                                              rot, t_str, t_diag, model.speed_mps, model.accel_mps2, model.cell_size_m)
+    goal_state, _, parent, expanded = interruptible(
+        _search, grid.blocked, s[0], s[1], t[0], t[1], ddx, ddy, bool(corner_cutting),
+        rot, t_str, t_diag, model.speed_mps, model.accel_mps2, model.cell_size_m)
     if goal_state < 0:
         raise NoPathError(f"no path from start {s} to goal {t}: the goal is not reachable "
                           f"({connectivity}-connected, corner_cutting={bool(corner_cutting)})")

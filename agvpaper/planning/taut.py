@@ -40,6 +40,7 @@ import numpy as np
 
 from ..errors import InvalidQueryError
 from ..grid import GridMap
+from ._interrupt import interruptible
 from ._jit import jit
 from .anyangle import _check_grid, _doubled, _seg_clear, convex_corners
 from .keypoints import improved_astar
@@ -269,7 +270,7 @@ def pull_taut(grid: GridMap, points) -> tuple[list[tuple[float, float]], int]:
         return [(p[0] / 2, p[1] / 2) for p in pts], 0
     X = np.array([p[0] for p in pts], np.int64)
     Y = np.array([p[1] for p in pts], np.int64)
-    xs, ys, sweeps = _pull(b, X, Y, *_corners(grid), _MAX_SWEEPS)
+    xs, ys, sweeps = interruptible(_pull, b, X, Y, *_corners(grid), _MAX_SWEEPS)
     return [(float(x) / 2, float(y) / 2) for x, y in zip(xs, ys)], int(sweeps)
 
 
