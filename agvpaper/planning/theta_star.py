@@ -37,6 +37,7 @@ import numpy as np
 
 from ..errors import InvalidQueryError, NoPathError
 from ..grid import GridMap
+from ._interrupt import interruptible
 from ._jit import jit
 from .geometry import _segment_blocked, check_line_of_sight_mode
 
@@ -244,8 +245,12 @@ def theta_star(grid: GridMap, start, goal, *, lazy: bool = False, line_of_sight:
     W = grid.width
     sid, tid = s[1] * W + s[0], t[1] * W + t[0]
     buf = _buffers(grid.width * grid.height)
-    found, length, expanded, tests = _theta_kernel(grid.blocked, sid, tid, bool(lazy), mode, _DX, _DY,
-                                                   buf.stamp, buf.g, buf.parent, buf.gen)
+    try:
+        found, length, expanded, tests = interruptible(_theta_kernel, grid.blocked, sid, tid, bool(lazy), mode,
+                                                       _DX, _DY, buf.stamp, buf.g, buf.parent, buf.gen)
+    except BaseException:
+        _LOCAL.buf = None  # an interrupted kernel may still be writing them: the next query takes new ones
+        raise
     parent = buf.parent
     if not found:
         raise NoPathError(f"no path from start {s} to goal {t}: the goal is not reachable (8-connected, no corner cutting)")
