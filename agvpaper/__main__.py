@@ -88,10 +88,16 @@ def _cmd_plan(args) -> int:
               f"accel {model.accel_mps2:g} m/s2, turn rate {model.turn_rate_dps:g} deg/s, cell {model.cell_size_m:g} m)")
         return 0
     metrics = path_metrics(centres)
+    used = {"connectivity": args.connectivity, "corner_cutting": bool(args.corner_cutting)}
+    if planner != "fastest":
+        used["heuristic"] = args.heuristic
+    if planner != "astar":
+        used["line_of_sight"] = args.line_of_sight
+    if planner == "improved":
+        used["mode"] = args.mode
     out = {
         "map": str(path), "planner": planner, "start": list(start), "goal": list(goal),
-        "options": {"connectivity": args.connectivity, "corner_cutting": bool(args.corner_cutting),
-                    "heuristic": args.heuristic, "line_of_sight": args.line_of_sight, "mode": args.mode},
+        "options": used,
         "cells": [list(c) for c in cells],
         "key_points": [list(c) for c in centres],
         "turn_instructions": [{"point": list(t.point), "angle_deg": t.angle_deg, "direction": t.direction}

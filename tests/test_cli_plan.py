@@ -77,3 +77,14 @@ def test_improved_and_fastest_are_exclusive(capsys):
         main(["plan", MAP, *Q2, "--improved", "--fastest"])
     assert exc.value.code == 2
     assert "not allowed with" in capsys.readouterr().err
+
+
+def test_json_lists_only_the_options_the_planner_used(capsys):
+    m = str(maps_dir() / "canonical_aco_20x20_bottom.txt")
+    expected = {"": {"connectivity", "corner_cutting", "heuristic"},
+                "--improved": {"connectivity", "corner_cutting", "heuristic", "line_of_sight", "mode"},
+                "--fastest": {"connectivity", "corner_cutting", "line_of_sight"}}
+    for flag, keys in expected.items():
+        argv = ["plan", m, "--start", "4", "4", "--goal", "18", "19", "--json"] + ([flag] if flag else [])
+        assert main(argv) == 0
+        assert set(json.loads(capsys.readouterr().out)["options"]) == keys
