@@ -20,6 +20,10 @@ the top, so these maps get ``y_up=False``. LF and CRLF line endings are both acc
 Scenario rows: ``bucket map width height start_x start_y goal_x goal_y optimal_length`` after
 a ``version`` line.
 
+Every reader raises :class:`~agvpaper.errors.MapFormatError` (naming the file, and the line where
+there is one) for anything it cannot read: a path that is not a string or path-like, a missing
+file, a directory, text that is not UTF-8, a malformed header or row.
+
 Examples
 --------
 >>> import io, tempfile, pathlib
