@@ -41,7 +41,7 @@ import numpy as np
 
 from .errors import InvalidQueryError
 
-__all__ = ["GridMap", "Cell", "cell_centre", "cell_of_point", "as_cell", "check_map_size", "MAX_CELLS"]
+__all__ = ["GridMap", "Cell", "cell_centre", "cell_of_point", "as_cell", "check_grid", "check_map_size", "MAX_CELLS"]
 
 Cell = tuple[int, int]
 
@@ -369,3 +369,16 @@ class GridMap:
             f"<GridMap{label} {self.width}x{self.height}, {int(self._blocked.sum())} obstacle cells, "
             f"y {'up' if self._y_up else 'down'}>"
         )
+
+
+def check_grid(grid) -> GridMap:
+    """``grid`` itself if it is a :class:`GridMap`; :class:`InvalidQueryError` otherwise.
+
+    >>> check_grid([[0, 1]])
+    Traceback (most recent call last):
+    ...
+    agvpaper.errors.InvalidQueryError: grid must be a GridMap, got list
+    """
+    if not isinstance(grid, GridMap):
+        raise InvalidQueryError(f"grid must be a GridMap, got {type(grid).__name__}")
+    return grid

@@ -15,7 +15,7 @@ import math
 import numpy as np
 
 from ..errors import InvalidQueryError, NoPathError
-from ..grid import GridMap, as_cell
+from ..grid import GridMap, as_cell, check_grid
 from ..planning.astar import DIRECTIONS
 from ..planning.keypoints import select_key_points
 from ..planning.metrics import path_metrics
@@ -98,8 +98,7 @@ def shortest_path_dag(grid: GridMap, start, goal, **astar_options):
 
 
     conn, cc = _check_dag_options(astar_options)
-    if not isinstance(grid, GridMap):
-        raise InvalidQueryError(f"grid must be a GridMap, got {type(grid).__name__}")
+    check_grid(grid)
     s, t = as_cell(start, "start"), as_cell(goal, "goal")
     for name, c in (("start", s), ("goal", t)):
         if not grid.in_bounds(c):

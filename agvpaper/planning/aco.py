@@ -61,7 +61,7 @@ from typing import Sequence
 import numpy as np
 
 from ..errors import InvalidQueryError, NoPathError
-from ..grid import Cell, GridMap
+from ..grid import Cell, GridMap, check_grid
 from .astar import DIRECTIONS, astar
 from .metrics import PathMetrics, path_metrics
 
@@ -411,8 +411,7 @@ def memory_estimate(width: int, height: int, ants: int) -> int:
 
 
 def _check_query(grid, start, goal, ants, iterations, alpha, beta, rho, q, tau0, corner_cutting, seed):
-    if not isinstance(grid, GridMap):
-        raise InvalidQueryError(f"grid must be a GridMap, got {type(grid).__name__}")
+    check_grid(grid)
     s_cell = grid.check_free_cell(start, "start")
     t_cell = grid.check_free_cell(goal, "goal")
     M = _positive_int(ants, "ants")

@@ -60,7 +60,7 @@ from functools import lru_cache
 import numpy as np
 
 from ..errors import InvalidQueryError, NoPathError
-from ..grid import GridMap
+from ..grid import GridMap, check_grid
 from ._interrupt import interruptible
 from ._jit import jit
 
@@ -295,11 +295,6 @@ def _search(px, py, indptr, indices, weights, vis_s, vis_g, direct):
 # --------------------------------------------------------------------------------------------
 # public functions
 # --------------------------------------------------------------------------------------------
-def _check_grid(grid):
-    if not isinstance(grid, GridMap):
-        raise InvalidQueryError(f"grid must be a GridMap, got {type(grid).__name__}")
-
-
 def _doubled(grid: GridMap, point, name: str) -> tuple[int, int]:
     try:
         x, y = (float(v) for v in point)
@@ -346,7 +341,7 @@ def corner_segment_clear(grid: GridMap, p, q) -> bool:
     >>> corner_segment_clear(g, (1.5, 1.5), (2.5, 0.5))    # touches the corner (2, 1) of (1, 0)
     True
     """
-    _check_grid(grid)
+    check_grid(grid)
     X0, Y0 = _doubled(grid, p, "p")
     X1, Y1 = _doubled(grid, q, "q")
     return bool(_seg_clear(grid.blocked, X0, Y0, X1, Y1))
@@ -359,7 +354,7 @@ def corner_path_valid(grid: GridMap, points) -> bool:
     >>> corner_path_valid(GridMap.empty(3, 3), [(0.5, 0.5), (3, 3)])
     True
     """
-    _check_grid(grid)
+    check_grid(grid)
     pts = list(points)
     return all(corner_segment_clear(grid, a, b) for a, b in zip(pts[:-1], pts[1:]))
 
@@ -378,7 +373,7 @@ def convex_corners(grid: GridMap) -> tuple[np.ndarray, np.ndarray]:
     >>> c.tolist(), q.tolist()
     ([[1, 1], [2, 1], [1, 2], [2, 2]], [[1, 1], [-1, 1], [1, -1], [-1, -1]])
     """
-    _check_grid(grid)
+    check_grid(grid)
     b = np.pad(grid.blocked, 1, constant_values=True)
     sw, se, nw, ne = b[:-1, :-1], b[:-1, 1:], b[1:, :-1], b[1:, 1:]  # around point (x, y) = [y, x]
     count = sw.astype(np.int8) + se + nw + ne
@@ -406,7 +401,7 @@ def visibility_graph(grid: GridMap) -> VisibilityGraph:
     >>> len(vg.corners), vg.n_edges       # the four corners of one block, joined along its sides
     (4, 4)
     """
-    _check_grid(grid)
+    check_grid(grid)
     corners, quad = convex_corners(grid)
     cx, cy = np.ascontiguousarray(corners[:, 0]), np.ascontiguousarray(corners[:, 1])
     qx, qy = np.ascontiguousarray(quad[:, 0]), np.ascontiguousarray(quad[:, 1])
@@ -468,7 +463,7 @@ def any_angle_optimum(grid: GridMap, start, goal) -> AnyAngleResult:
        paths", ICAPS 2016 (taut edges); D. Harabor et al., "Optimal any-angle pathfinding in
        practice", JAIR 56, 2016 (Anya).
     """
-    _check_grid(grid)
+    check_grid(grid)
     s = grid.check_free_cell(start, "start")
     t = grid.check_free_cell(goal, "goal")
     if s == t:

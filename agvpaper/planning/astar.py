@@ -31,7 +31,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..errors import InvalidQueryError, NoPathError
-from ..grid import Cell, GridMap
+from ..grid import Cell, GridMap, check_grid
 from . import _astar_kernel as _k
 
 __all__ = ["astar", "PlanResult", "SearchEvent", "DIRECTIONS", "HEURISTICS", "TIE_BREAKS"]
@@ -357,8 +357,7 @@ def astar(
 def _astar(grid, start, goal, connectivity=8, corner_cutting=False, heuristic="euclidean", tie_break="fifo",
            directions=None, trace=False) -> tuple[PlanResult, np.ndarray]:
     """:func:`astar` (positional options), returning also the path's flat cell ids."""
-    if not isinstance(grid, GridMap):
-        raise InvalidQueryError(f"grid must be a GridMap, got {type(grid).__name__}")
+    check_grid(grid)
     conn, hcode, tcode = _check_options(connectivity, heuristic, tie_break)
     cc = check_bool(corner_cutting, "corner_cutting")
     trace = check_bool(trace, "trace")

@@ -21,7 +21,7 @@ import threading
 from concurrent.futures import Executor, ThreadPoolExecutor
 
 from ..errors import AgvPaperError, InvalidQueryError
-from ..grid import GridMap
+from ..grid import GridMap, check_grid
 from .astar import _LOCAL, astar, check_astar_options, check_bool
 from .geometry import check_line_of_sight_mode
 from .keypoints import _check_mode, improved_astar
@@ -151,8 +151,7 @@ def plan_many(grid: GridMap, queries, *, improved: bool = False, workers: int | 
     >>> [len(r.key_points) for r in plan_many(g, [((0, 0), (7, 7)), ((0, 0), (7, 3))], improved=True)]
     [2, 2]
     """
-    if not isinstance(grid, GridMap):
-        raise InvalidQueryError(f"grid must be a GridMap, got {type(grid).__name__}")
+    check_grid(grid)
     improved = check_bool(improved, "improved")
     if not isinstance(errors, str) or errors not in ERROR_MODES:
         raise InvalidQueryError(f"unknown errors {errors!r}; choose one of {', '.join(repr(m) for m in ERROR_MODES)}")

@@ -40,28 +40,19 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import InvalidQueryError, NoPathError
-from ..grid import Cell, GridMap
+from ..grid import Cell, GridMap, check_grid
 from ._interrupt import interruptible
 from ._jit import jit
 from .astar import DIRECTIONS, check_astar_options
 from .geometry import check_line_of_sight_mode, line_of_sight
 from .keypoints import _check_path
 from .metrics import path_metrics
-from .motion import MotionModel, _check_model, operation_time
+from .motion import MotionModel, _check_model, operation_time, trapezoid_time
 from .rotation import stop_points
 
 __all__ = ["fastest_path", "FastestResult", "smooth_for_time"]
 
 SQRT2 = math.sqrt(2.0)
-
-
-@jit(inline="always")
-def _t(L, v, a):
-    if L <= 0.0:
-        return 0.0
-    if L >= v * v / a:
-        return L / v + v / a
-    return 2.0 * math.sqrt(L / a)
 
 
 @jit
@@ -123,7 +114,7 @@ def _search(blocked, sx, sy, gx, gy, ddx, ddy, corner_cutting, rot, t_str, t_dia
                     parent[ns] = s
                     hx, hy = abs(nx - gx), abs(ny - gy)
                     lo, hi = min(hx, hy), max(hx, hy)
-                    h = _t(((hi - lo) + SQRT2 * lo) * cell, v, a)
+                    h = trapezoid_time(((hi - lo) + SQRT2 * lo) * cell, v, a)
                     heapq.heappush(heap, (cost + h, np.int64(counter), np.int64(ns)))
                     counter += 1
     return np.int64(-1), dist, parent, expanded
@@ -249,8 +240,7 @@ def _run_cells(c0: Cell, c1: Cell, dx: int, dy: int) -> list[Cell]:
 
 
 def _check_search_options(grid, connectivity, corner_cutting, initial_heading_deg):
-    if not isinstance(grid, GridMap):
-        raise InvalidQueryError(f"grid must be a GridMap, got {type(grid).__name__}")
+    check_grid(grid)
     check_astar_options(connectivity=connectivity, corner_cutting=corner_cutting)
     if initial_heading_deg is not None:
         h = initial_heading_deg

@@ -64,7 +64,7 @@ from numbers import Rational, Real
 import numpy as np
 
 from ..errors import InvalidQueryError
-from ..grid import GridMap, as_cell
+from ..grid import GridMap, as_cell, check_grid
 from ._los_kernel import _hits_paper, _hits_safe, _segment_blocked
 
 __all__ = [
@@ -409,11 +409,6 @@ def check_line_of_sight_mode(mode) -> int:
     return _MODE_CODE[mode]
 
 
-def _check_grid(grid):
-    if not isinstance(grid, GridMap):
-        raise InvalidQueryError(f"grid must be a GridMap, got {type(grid).__name__}")
-
-
 def _check_in_bounds(grid: GridMap, cell, name: str):
     c = as_cell(cell, name)
     if not grid.in_bounds(c):
@@ -468,7 +463,7 @@ def line_of_sight(grid: GridMap, a_cell, c_cell, mode: str = "safe") -> bool:
     >>> line_of_sight(g, (0, 0), (2, 2), "paper"), line_of_sight(g, (0, 0), (2, 2), "safe")
     (True, False)
     """
-    _check_grid(grid)
+    check_grid(grid)
     code = check_line_of_sight_mode(mode)
     a = _check_in_bounds(grid, a_cell, "segment start")
     c = _check_in_bounds(grid, c_cell, "segment end")
@@ -493,7 +488,7 @@ def blocking_cells(grid: GridMap, a_cell, c_cell, mode: str = "safe") -> list[tu
     >>> blocking_cells(g, (0, 0), (2, 1), "paper")
     [(1, 0)]
     """
-    _check_grid(grid)
+    check_grid(grid)
     code = check_line_of_sight_mode(mode)
     a = _check_in_bounds(grid, a_cell, "segment start")
     c = _check_in_bounds(grid, c_cell, "segment end")
@@ -533,7 +528,7 @@ def obstacle_corners_on_segment(grid: GridMap, a_cell, c_cell) -> list[tuple[tup
     """
     import math
 
-    _check_grid(grid)
+    check_grid(grid)
     a = _check_in_bounds(grid, a_cell, "segment start")
     c = _check_in_bounds(grid, c_cell, "segment end")
     X0, Y0 = 2 * a[0] + 1, 2 * a[1] + 1

@@ -52,7 +52,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import InvalidQueryError
-from ..grid import Cell, GridMap, as_cell
+from ..grid import Cell, GridMap, as_cell, check_grid
 from ._jit import jit
 from ._los_kernel import _segment_blocked
 from .astar import PlanResult, _astar
@@ -337,8 +337,7 @@ def _check_mode(mode) -> str:
 
 
 def _check_path(grid: GridMap, path) -> list[Cell]:
-    if not isinstance(grid, GridMap):
-        raise InvalidQueryError(f"grid must be a GridMap, got {type(grid).__name__}")
+    check_grid(grid)
     if isinstance(path, (str, bytes)) or isinstance(path, dict):
         raise InvalidQueryError(f"path must be a sequence of (x, y) cells, got {type(path).__name__}")
     try:

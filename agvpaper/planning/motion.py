@@ -49,12 +49,24 @@ from typing import Sequence
 import numpy as np
 
 from ..errors import InvalidQueryError
+from ._jit import jit
 from .rotation import CCW, CW, turn_instructions
 
-__all__ = ["MotionModel", "Command", "operation_time", "motion_commands", "time_breakdown", "COMMAND_KINDS"]
+__all__ = ["MotionModel", "Command", "operation_time", "motion_commands", "time_breakdown", "trapezoid_time", "COMMAND_KINDS"]
 
 #: The kinds of :class:`Command`.
 COMMAND_KINDS = ("rotate", "move")
+
+
+@jit
+def trapezoid_time(L, v, a):
+    """Seconds to drive ``L`` metres from rest to rest at top speed ``v`` and acceleration ``a``
+    (the one implementation, called by :meth:`MotionModel.run_time` and the fastest-path kernel)."""
+    if L <= 0.0:
+        return 0.0
+    if L >= v * v / a:
+        return L / v + v / a
+    return 2.0 * math.sqrt(L / a)
 
 
 def _finite(value, name: str, *, lo: float = -math.inf) -> float:
@@ -128,13 +140,7 @@ class MotionModel:
         InvalidQueryError
             If ``length`` is not a finite number >= 0.
         """
-        L = _finite(length, "length", lo=0.0) * self.cell_size_m
-        v, a = self.speed_mps, self.accel_mps2
-        if L <= 0:
-            return 0.0
-        if L >= v * v / a:
-            return L / v + v / a
-        return 2.0 * math.sqrt(L / a)
+        return float(trapezoid_time(_finite(length, "length", lo=0.0) * self.cell_size_m, self.speed_mps, self.accel_mps2))
 
     def accel_time(self, length: float) -> float:
         """The part of :meth:`run_time` spent above the cruise time ``L / v`` (speeding up and

@@ -38,7 +38,7 @@ import numpy as np
 from scipy import ndimage
 
 from ..errors import InvalidQueryError
-from ..grid import GridMap
+from ..grid import GridMap, check_grid
 
 __all__ = ["standardize_obstacles", "obstacle_rectangles", "path_clearance"]
 
@@ -49,8 +49,7 @@ _STRUCTURES = {
 
 
 def _check(grid, connectivity) -> None:
-    if not isinstance(grid, GridMap):
-        raise InvalidQueryError(f"grid must be a GridMap, got {type(grid).__name__}")
+    check_grid(grid)
     if isinstance(connectivity, (bool, np.bool_)) or connectivity not in _STRUCTURES:
         raise InvalidQueryError(f"connectivity must be 4 or 8, got {connectivity!r}")
 
@@ -188,8 +187,7 @@ def path_clearance(grid: GridMap, points) -> float:
     >>> round(path_clearance(g, [(0.5, 0.5)]), 6)               # to the corner (1, 1)
     0.707107
     """
-    if not isinstance(grid, GridMap):
-        raise InvalidQueryError(f"grid must be a GridMap, got {type(grid).__name__}")
+    check_grid(grid)
     try:
         pts = np.asarray(points, dtype=float)
     except (TypeError, ValueError):

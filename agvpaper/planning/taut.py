@@ -39,10 +39,11 @@ from functools import lru_cache
 import numpy as np
 
 from ..errors import InvalidQueryError
-from ..grid import GridMap
+from ..grid import GridMap, check_grid
 from ._interrupt import interruptible
 from ._jit import jit
-from .anyangle import _check_grid, _doubled, _seg_clear, convex_corners
+from ._los_kernel import _cr
+from .anyangle import _doubled, _seg_clear, convex_corners
 from .keypoints import improved_astar
 
 __all__ = ["TautResult", "taut_path", "pull_taut"]
@@ -73,11 +74,6 @@ class TautResult:
     key_points: list[tuple[int, int]]
     key_point_length: float
     sweeps: int
-
-
-@jit(inline="always")
-def _cr(ox, oy, ax, ay, bx, by):
-    return (ax - ox) * (by - oy) - (ay - oy) * (bx - ox)
 
 
 @jit
@@ -257,7 +253,7 @@ def pull_taut(grid: GridMap, points) -> tuple[list[tuple[float, float]], int]:
     >>> pull_taut(g, [(0.5, 0.5), (0.5, 2.5), (2.5, 2.5)])
     ([(0.5, 0.5), (1.0, 2.0), (2.5, 2.5)], 2)
     """
-    _check_grid(grid)
+    check_grid(grid)
     pts = [_doubled(grid, p, f"points[{k}]") for k, p in enumerate(points)]
     if not pts:
         raise InvalidQueryError("points is empty: a path needs at least one point")

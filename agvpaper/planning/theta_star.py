@@ -36,7 +36,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import InvalidQueryError, NoPathError
-from ..grid import GridMap
+from ..grid import GridMap, check_grid
 from ._interrupt import interruptible
 from ._jit import jit
 from .geometry import _segment_blocked, check_line_of_sight_mode
@@ -235,8 +235,7 @@ def theta_star(grid: GridMap, start, goal, *, lazy: bool = False, line_of_sight:
     .. [2] A. Nash, S. Koenig, C. Tovey, "Lazy Theta*: Any-Angle Path Planning and Path
        Length Analysis in 3D", AAAI 2010.
     """
-    if not isinstance(grid, GridMap):
-        raise InvalidQueryError(f"grid must be a GridMap, got {type(grid).__name__}")
+    check_grid(grid)
     if not isinstance(lazy, (bool, np.bool_)):
         raise InvalidQueryError(f"lazy must be True or False, got {lazy!r}")
     mode = check_line_of_sight_mode(line_of_sight)
