@@ -86,6 +86,20 @@ def _los(blocked, W, u, v, mode):
     return not _segment_blocked(blocked, u % W, u // W, v % W, v // W, mode)
 
 
+@jit(inline="always")
+def _move(blocked, ux, uy, dx, dy):
+    """The id of the cell one move (dx, dy) from (ux, uy), or -1 if the move is not allowed (off
+    the map, onto an obstacle, or a diagonal past an obstacle corner)."""
+    H, W = blocked.shape
+    vx = ux + dx
+    vy = uy + dy
+    if vx < 0 or vy < 0 or vx >= W or vy >= H or blocked[vy, vx]:
+        return -1
+    if dx != 0 and dy != 0 and (blocked[uy, vx] or blocked[vy, ux]):
+        return -1
+    return vy * W + vx
+
+
 @jit
 def _theta_kernel(blocked, s, t, lazy, mode, ddx, ddy, stamp, g, parent, gen):
     """Theta* (lazy=False) or Lazy Theta* on flat cell ids y * W + x.
@@ -120,13 +134,9 @@ def _theta_kernel(blocked, s, t, lazy, mode, ddx, ddy, stamp, g, parent, gen):
                 best = np.inf
                 bp = -1
                 for k in range(8):
-                    vx = ux + ddx[k]
-                    vy = uy + ddy[k]
-                    if vx < 0 or vy < 0 or vx >= W or vy >= H or blocked[vy, vx]:
+                    v = _move(blocked, ux, uy, ddx[k], ddy[k])
+                    if v < 0:
                         continue
-                    if ddx[k] != 0 and ddy[k] != 0 and (blocked[uy, vx] or blocked[vy, ux]):
-                        continue
-                    v = vy * W + vx
                     if stamp[v] == shut and g[v] + _dist(W, v, u) < best - _EPS:
                         best = g[v] + _dist(W, v, u)
                         bp = v
@@ -138,13 +148,9 @@ def _theta_kernel(blocked, s, t, lazy, mode, ddx, ddy, stamp, g, parent, gen):
             found = True
             break
         for k in range(8):
-            vx = ux + ddx[k]
-            vy = uy + ddy[k]
-            if vx < 0 or vy < 0 or vx >= W or vy >= H or blocked[vy, vx]:
+            v = _move(blocked, ux, uy, ddx[k], ddy[k])
+            if v < 0:
                 continue
-            if ddx[k] != 0 and ddy[k] != 0 and (blocked[uy, vx] or blocked[vy, ux]):
-                continue
-            v = vy * W + vx
             if stamp[v] == shut:
                 continue
             if stamp[v] < seen:
@@ -160,7 +166,7 @@ def _theta_kernel(blocked, s, t, lazy, mode, ddx, ddy, stamp, g, parent, gen):
             if ng < g[v] - _EPS:
                 g[v] = ng
                 parent[v] = cand
-                heapq.heappush(heap, (ng + math.hypot(vx - tx, vy - ty), counter, v))
+                heapq.heappush(heap, (ng + math.hypot(v % W - tx, v // W - ty), counter, v))
                 counter += 1
     return found, g[t] if found else np.inf, expanded, tests
 
